@@ -4,7 +4,7 @@
 Run once, at commit 11347e7 (the last commit before the package was reshaped),
 from the repository root::
 
-    python scripts/record_regression.py tests/data/regression_v0.json
+    python scripts/record_regression.py tests/data/regression/NAME.json
 
 It runs the command line in process and stores, for every case:
 
@@ -18,7 +18,19 @@ It runs the command line in process and stores, for every case:
 compares them bit for bit (floats by their exact ``repr``; datasets by hash),
 mapping the dataset names of run-file format 1 onto those of format 2. The
 script itself targets the format-1 layout and is kept as the record of how the
-baseline was made; it is not meant to be re-run after the change.
+baseline was made; it is not meant to be re-run after the change, except at 11347e7 on
+another platform::
+
+    git worktree add /tmp/old 11347e7
+    cp scripts/record_regression.py /tmp/old/scripts/
+    cd /tmp/old && PYTHONPATH=. python scripts/record_regression.py \
+        /path/to/checkout/tests/data/regression/NAME.json
+
+The last bits of LAPACK and BLAS results (eigenvalues, matrix exponentials, solves)
+depend on the CPU's kernels and the library versions, so a record is exact only on the
+platform it names (``platform``: versions, machine, CPU model and vector extensions).
+Each dataset also carries float64 moments (``sum``, ``sum_sq``) for the bounded
+comparison on other platforms.
 """
 
 from __future__ import annotations
@@ -27,6 +39,7 @@ import contextlib
 import hashlib
 import io
 import json
+import platform
 import sys
 import tempfile
 from pathlib import Path
@@ -81,13 +94,37 @@ def _plain(v):
     return v
 
 
+def platform_fingerprint() -> dict:
+    """What the last bits of a LAPACK/BLAS result depend on: library versions, machine, CPU."""
+    import numba
+    import scipy
+
+    model, flags = "", set()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            key, _, value = line.partition(":")
+            if key.strip() == "model name" and not model:
+                model = value.strip()
+            elif key.strip() == "flags" and not flags:
+                flags = set(value.split())
+    except OSError:
+        pass
+    return {"numpy": np.__version__, "scipy": scipy.__version__, "numba": numba.__version__,
+            "python": platform.python_version(), "machine": platform.machine(), "cpu": model,
+            "vector": sorted(flags & {"avx", "avx2", "fma", "avx512f", "avx512dq", "avx512vl"})}
+
+
 def dataset_digest(a: np.ndarray) -> dict:
     a = np.ascontiguousarray(a)
+    out = {"shape": list(a.shape), "dtype": str(a.dtype)}
     if a.dtype.kind in "fiub":
         data = a.astype(a.dtype.newbyteorder("<"), copy=False).tobytes()
+        x = a.astype(np.float64).ravel()
+        out.update(sum=float(x.sum()), sum_sq=float(x @ x))
     else:
         data = json.dumps([_plain(x) for x in a.ravel().tolist()]).encode()
-    return {"sha256": hashlib.sha256(data).hexdigest(), "shape": list(a.shape), "dtype": str(a.dtype)}
+    out["sha256"] = hashlib.sha256(data).hexdigest()
+    return out
 
 
 def record_run(argv, tmp: Path) -> dict:
@@ -107,7 +144,7 @@ def record_run(argv, tmp: Path) -> dict:
 
 
 def main(path: str) -> None:
-    record = {"commit": "11347e7", "json": {}, "runs": {}}
+    record = {"commit": "11347e7", "platform": platform_fingerprint(), "json": {}, "runs": {}}
     for label, argv in JSON_CASES:
         d = json.loads(_main(argv))
         d.pop("timings_s", None)
@@ -121,4 +158,4 @@ def main(path: str) -> None:
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else "tests/data/regression_v0.json")
+    main(sys.argv[1] if len(sys.argv) > 1 else "tests/data/regression/NAME.json")

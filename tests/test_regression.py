@@ -1,23 +1,29 @@
-"""Every number the product printed before the architecture change is printed after, bit for bit.
+"""Every number the product printed before the architecture change is printed after.
 
-``tests/data/regression_v0.json`` was recorded by ``scripts/record_regression.py``
-at commit 11347e7, before the package was reshaped (issue 11). Issue 14 changed two
-things on purpose: the spectral track is interpolated from a coarse grid (the cases of
-:data:`INTERPOLATED` are checked bit for bit with the old whole-grid synthesis, and
-through the command line within stated bounds), and the first block, whose states give
-the maxima of the validity warnings, holds 64 realisations instead of 32. Each case is
-recomputed here through the command line and compared exactly: floats by
-equality (the JSON holds their exact ``repr``), run-file datasets by the
-SHA-256 of their bytes. The run files of format 1 named the accelerations
-``acceleration/<point>``; format 2 names them ``output/frame_acceleration_<point>``
-(:data:`RENAMED`). A difference of one ulp fails: these are not tolerances but
-identities, because the arithmetic of the default path was not allowed to change.
+``tests/data/regression/*.json`` were recorded by ``scripts/record_regression.py``
+at commit 11347e7, before the package was reshaped (issue 11): ``issue11-session.json``
+on the machine of that session (its platform was not recorded), the others on the platform
+each names. Issue 14 changed two things on purpose: the spectral track is interpolated from
+a coarse grid (the cases of :data:`INTERPOLATED` are checked with the old whole-grid
+synthesis, and through the command line within stated bounds), and the first block, whose
+states give the maxima of the validity warnings, holds 64 realisations instead of 32.
+
+On the platform a record names (library versions, machine, CPU model and vector
+extensions: :func:`platform_fingerprint`), every case is compared exactly: floats by
+equality (the JSON holds their exact ``repr``), run-file datasets by the SHA-256 of their
+bytes. A difference of one ulp fails there: these are identities, because the arithmetic of
+the default path was not allowed to change. On any other platform the last bits of LAPACK
+and BLAS results (eigenvalues, matrix exponentials, solves) differ, so the comparison is
+bounded instead (:data:`REL_PLATFORM`, :data:`REL_PEAK`, dataset moments). The run files
+of format 1 named the accelerations ``acceleration/<point>``; format 2 names them
+``output/frame_acceleration_<point>`` (:data:`RENAMED`).
 """
 
 from __future__ import annotations
 
 import contextlib
 import hashlib
+import importlib.util
 import io
 import json
 import math
@@ -30,7 +36,28 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-RECORD = json.loads((ROOT / "tests" / "data" / "regression_v0.json").read_text())
+RECORDS = {p.stem: json.loads(p.read_text()) for p in sorted((ROOT / "tests" / "data" / "regression").glob("*.json"))}
+
+_spec = importlib.util.spec_from_file_location("record_regression", ROOT / "scripts" / "record_regression.py")
+_recorder = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(_recorder)
+platform_fingerprint = _recorder.platform_fingerprint
+
+#: The record made on this platform (exact comparison), or None (bounded comparison).
+EXACT = next((r for r in RECORDS.values() if r.get("platform") == platform_fingerprint()), None)
+#: The record the cases are read from: this platform's, else the newest with dataset moments.
+RECORD = EXACT or next(r for r in RECORDS.values() if "platform" in r)
+#: Bounded comparison, other platforms: the old code run on two platforms (Intel, recorded in
+#: issue 11, and AMD EPYC with numpy 2.4.6) differed by at most 6.5e-13 relative (the exact
+#: expectations, through matrix exponentials and Lyapunov solves); 1e-10 leaves a factor 150
+#: and is still 1e7 times below what a 0.1 % parameter change moves.
+REL_PLATFORM = 1e-10
+#: The frequency of a flat maximum (``peak_frequency``): located only to about sqrt(eps) = 1.5e-8
+#: relative wherever the function's rounding noise is flat; measured 1.49e-8 between the platforms.
+REL_PEAK = 1e-7
+#: Dataset moments (sum and sum of squares of a history): the platforms' histories differ by
+#: ulps of the discretisation matrices, amplified along the run; 1e-9 relative.
+REL_MOMENTS = 1e-9
 
 #: Format-1 dataset path -> format-2 path (None: a label dataset whose values changed on purpose).
 RENAMED = {f"acceleration/{p}": f"output/frame_acceleration_{p}" for p in ("centre", "front", "rear")}
@@ -48,14 +75,19 @@ def _cli_json(argv):
     return json.loads(buf.getvalue())
 
 
-def _same(a, b) -> bool:
-    """Exact equality, NaN equal to NaN, recursively."""
+def _same(a, b, key: str = "") -> bool:
+    """Equality, NaN equal to NaN, recursively: exact on the record's platform, else bounded."""
     if isinstance(a, float) and isinstance(b, float):
-        return (math.isnan(a) and math.isnan(b)) or a == b
+        if (math.isnan(a) and math.isnan(b)) or a == b:
+            return True
+        if EXACT is not None:
+            return False
+        rel = REL_PEAK if key.startswith("peak_frequency") else REL_PLATFORM
+        return abs(a - b) <= rel * max(abs(a), abs(b))
     if isinstance(a, dict) and isinstance(b, dict):
-        return all(k in b and _same(v, b[k]) for k, v in a.items())
+        return all(k in b and _same(v, b[k], k) for k, v in a.items())
     if isinstance(a, list) and isinstance(b, list):
-        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b))
+        return len(a) == len(b) and all(_same(x, y, key) for x, y in zip(a, b))
     return a == b
 
 
@@ -66,7 +98,7 @@ def _diff(a, b, path=""):
                 yield f"{path}.{k}: missing"
             else:
                 yield from _diff(v, b[k], f"{path}.{k}")
-    elif not _same(a, b):
+    elif not _same(a, b, path.rsplit(".", 1)[-1]):
         yield f"{path}: {a!r} -> {b!r}"
 
 
@@ -178,20 +210,58 @@ def test_run_file_datasets_unchanged(label, tmp_path):
             assert new in f, f"{old} -> {new} missing"
             d = np.ascontiguousarray(f[new][()])  # as the recorder did (ndim >= 1)
             assert list(np.shape(d)) == rec["shape"] and str(d.dtype) == rec["dtype"], old
-            assert _digest(d) == rec["sha256"], f"{old} -> {new}: bytes differ"
+            if EXACT is not None or "sum" not in rec:
+                assert _digest(d) == rec["sha256"], f"{old} -> {new}: bytes differ"
+            else:
+                _check_moments(d, rec, f"{old} -> {new}")
 
 
-def test_the_check_sees_a_one_ulp_change():
-    # The comparison itself must fail on the smallest change it guards against.
+def _check_moments(d: np.ndarray, rec: dict, what: str) -> None:
+    """Another platform: a dataset's sum and sum of squares within :data:`REL_MOMENTS`."""
+    x = d.astype(np.float64).ravel()
+    scale = float(np.sqrt(rec["sum_sq"] * x.size)) or 1.0  # |sum| <= sqrt(n * sum_sq)
+    assert abs(float(x.sum()) - rec["sum"]) <= REL_MOMENTS * scale, f"{what}: sum moved"
+    assert abs(float(x @ x) - rec["sum_sq"]) <= REL_MOMENTS * max(rec["sum_sq"], 1e-300), f"{what}: sum of squares moved"
+
+
+def test_the_check_sees_a_one_ulp_change(monkeypatch):
+    # The comparison itself must fail on the smallest change it guards against: one ulp on the
+    # record's platform, 10 times its bound elsewhere.
     rec = RECORD["json"]["predict_default"]["output"]
     changed = json.loads(json.dumps(rec))
     v = changed["rms_acceleration_m_s2"]["rear"]
+    monkeypatch.setattr(sys.modules[__name__], "EXACT", RECORD)
     changed["rms_acceleration_m_s2"]["rear"] = float(np.nextafter(v, 1.0))
+    assert list(_diff(rec, changed))
+    monkeypatch.setattr(sys.modules[__name__], "EXACT", None)
+    assert not list(_diff(rec, changed))
+    changed["rms_acceleration_m_s2"]["rear"] = v * (1 + 10 * REL_PLATFORM)
     assert list(_diff(rec, changed))
     a = np.arange(5.0)
     b = a.copy()
     b[3] = np.nextafter(b[3], 10.0)
     assert _digest(a) != _digest(b)
+    x = np.linspace(0.0, 1.0, 1000)
+    m = _recorder.dataset_digest(x)
+    _check_moments(x * (1 + 0.1 * REL_MOMENTS), m, "x")
+    with pytest.raises(AssertionError):
+        _check_moments(x * (1 + 10 * REL_MOMENTS), m, "x")
+
+
+def test_this_platform_is_recorded_or_bounded():
+    # The platform difference the bounds rest on: the two records of the old code agree within them.
+    records = [r for r in RECORDS.values()]
+    assert len(records) >= 2
+    ref = records[0]["json"]
+    for other in records[1:]:
+        for label, case in ref.items():
+            if label in other["json"]:
+                monkey = sys.modules[__name__]
+                saved, monkey.EXACT = monkey.EXACT, None
+                try:
+                    assert not list(_diff(case["output"], other["json"][label]["output"])), label
+                finally:
+                    monkey.EXACT = saved
 
 
 @pytest.mark.parametrize("label", sorted(DECIMATED_WELCH))
