@@ -159,8 +159,12 @@ def test_shipped_table_is_the_script_output_and_below_the_formula_by_at_most_the
     spec.loader.exec_module(make)
     t = read_psd_table(SHIPPED)
     W, S = make.table()
-    np.testing.assert_array_equal(t.wavenumber, W)
-    np.testing.assert_array_equal(t.psd, S)
+    # The same numbers, up to the last bits of np.geomspace and the ORE formula's powers, which depend
+    # on the CPU's vector kernels (measured on an AMD EPYC against the Intel-made table: 1 ulp on 78
+    # of 1401 wavenumbers, up to 9e-16 relative on 3 PSD values); 4 ulp, and 1e-14 (45 ulp) for the
+    # PSD's chain of powers and products.
+    np.testing.assert_allclose(t.wavenumber, W, rtol=4 * np.finfo(float).eps, atol=0)
+    np.testing.assert_allclose(t.psd, S, rtol=1e-14, atol=0)
     assert t.convention == "paper"
     assert any("make_tabulated_psd_example.py" in ln for ln in SHIPPED.read_text().splitlines()[:5])
     psd = load_scenario(TABULATED).psd()
