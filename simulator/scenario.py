@@ -297,6 +297,50 @@ def _validate(key: str, value: Any, where: str, line: int | None = None) -> Any:
     return value
 
 
+#: Deepest nesting of arrays and inline tables a scenario may hold (the schema needs 2; tomllib
+#: recurses once per level, so an unbounded depth ends in a RecursionError).
+MAX_NESTING = 32
+#: Longest scenario text read [characters] (the shipped ones are below 4 kB).
+MAX_SCENARIO_CHARS = 1_000_000
+
+
+def check_nesting(text: str, source: str) -> None:
+    """Refuse TOML text nested deeper than :data:`MAX_NESTING` (scanned before parsing: strings and
+    comments skipped), with one line naming the line where the limit is passed."""
+    depth, line, i, n = 0, 1, 0, len(text)
+    while i < n:
+        c = text[i]
+        if c == "\n":
+            line += 1
+        elif c == "#":
+            j = text.find("\n", i)
+            i = n if j < 0 else j
+            continue
+        elif c in "\"'":
+            quote = text[i:i + 3] if text[i:i + 3] in ('"""', "'''") else c
+            j = i + len(quote)
+            while j < n:
+                if text[j] == "\\" and quote[0] == '"':
+                    j += 2
+                    continue
+                if text.startswith(quote, j):
+                    break
+                if text[j] == "\n":
+                    line += 1
+                    if len(quote) == 1:
+                        break
+                j += 1
+            i = j + len(quote)
+            continue
+        elif c in "[{":
+            depth += 1
+            if depth > MAX_NESTING:
+                raise InputError(f"{source}: line {line}: arrays or tables nested deeper than {MAX_NESTING} levels")
+        elif c in "]}":
+            depth = max(0, depth - 1)
+        i += 1
+
+
 def _line_of(text: str, table: str | None, key: str) -> int | None:
     # tomllib gives no positions for valid documents; find the key's line so the
     # message can point at it.
@@ -304,6 +348,8 @@ def _line_of(text: str, table: str | None, key: str) -> int | None:
     for n, line in enumerate(text.splitlines(), 1):
         s = line.strip()
         if s.startswith("["):
+            if table is None and s.strip("[] ").split(".")[0].strip() == key:
+                return n  # the key is a table header: [key]
             in_table = table is not None and s.strip("[] ") == table
             continue
         if in_table and re.match(rf'["\']?{re.escape(key)}["\']?\s*=', s):
@@ -342,6 +388,9 @@ def parse_scenario(text: str, source: str = "<string>") -> Scenario:
     InputError
         Naming the source, the key and, where known, the line.
     """
+    if len(text) > MAX_SCENARIO_CHARS:
+        raise InputError(f"{source}: {len(text)} characters; a scenario holds at most {MAX_SCENARIO_CHARS}")
+    check_nesting(text, source)
     try:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -376,12 +425,7 @@ def load_scenario(path: str | Path | None = None) -> Scenario:
         text = default_scenario_text()
         return parse_scenario(text, "built-in " + DEFAULT_SCENARIO)
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError(f"scenario file {str(path)!r} does not exist") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"scenario file {str(path)!r} cannot be read: {exc}") from None
+    text = read_text_file(path, "scenario file", MAX_SCENARIO_CHARS)
     scenario = parse_scenario(text, str(path))
     for key in ("track.file", "track.psd_file"):
         file = scenario.values[key]
@@ -389,6 +433,41 @@ def load_scenario(path: str | Path | None = None) -> Scenario:
             # A measured profile or a PSD table is found relative to the scenario file.
             scenario = dataclasses.replace(scenario, values={**scenario.values, key: str(path.parent / file)})
     return scenario
+
+
+def read_text_file(path: Path, what: str, max_chars: int) -> str:
+    """The UTF-8 text of a regular file of at most ``max_chars`` bytes, or one line saying why not.
+
+    A FIFO, a device or a directory is refused before it is opened for reading (it
+    could block or never end); an HDF5 file (a run file given where a scenario is
+    expected) is named as such.
+    """
+    import os
+    import stat
+
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        raise InputError(f"{what} {str(path)!r} does not exist") from None
+    except OSError as exc:
+        raise InputError(f"{what} {str(path)!r} cannot be read: {os.strerror(exc.errno)}") from None
+    if not stat.S_ISREG(st.st_mode):
+        raise InputError(f"{what} {str(path)!r} is not a regular file")
+    if st.st_size > max_chars:
+        raise InputError(f"{what} {str(path)!r} has {st.st_size} bytes; at most {max_chars} are read")
+    try:
+        with open(path, "rb") as fh:
+            data = fh.read(max_chars + 1)
+    except OSError as exc:
+        raise InputError(f"{what} {str(path)!r} cannot be read: {os.strerror(exc.errno)}") from None
+    if data.startswith(b"\x89HDF"):
+        hint = (" (an interrupted run: complete it with bogie simulate --resume)" if path.name.endswith(".partial")
+                else " (a run file? bogie validate RUN.h5 reads those)")
+        raise InputError(f"{what} {str(path)!r} is an HDF5 file, not TOML text{hint}")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise InputError(f"{what} {str(path)!r} is not UTF-8 text (byte {exc.start})") from None
 
 
 def default_scenario_text() -> str:
@@ -405,6 +484,7 @@ def parse_override(item: str) -> tuple[str, Any]:
     if not key or not raw:
         raise InputError(f"--set {item!r} is malformed; expected KEY=VALUE with both parts non-empty")
     key = canonical_key(key)
+    check_nesting(raw, f"--set {key}")
     try:
         value = tomllib.loads(f"v = {raw}")["v"]
     except tomllib.TOMLDecodeError:
