@@ -2,6 +2,6 @@
 
 import sys
 
-from simulator.cli import main
+from simulator.cli import console_main
 
-sys.exit(main())
+sys.exit(console_main())

@@ -101,6 +101,8 @@ SCHEMA: dict[str, Key] = {
     "simulation.realisations": Key(int, 64, lambda v: v >= 1, "an integer >= 1", "ensemble size"),
     "simulation.seed": Key(int, 1, lambda v: v >= 0, "an integer >= 0", "root seed (numpy SeedSequence)"),
     "simulation.band_hz": Key(list, [0.0, 20.0], _band, "[low, high] with 0 <= low < high", "statistics band [Hz]"),
+    "simulation.allow_large": Key(bool, False, None, "true or false",
+                                  "run beyond the work, memory and disk limits (simulator.engine.resources)"),
 }
 _CONTACT = {
     "contact.creep_law": Key(str, "linear", *_choice(("linear", "vermeulen-johnson", "polach")),

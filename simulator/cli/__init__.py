@@ -16,7 +16,7 @@ import logging
 import sys
 
 from simulator import __version__
-from simulator.errors import InputError
+from simulator.errors import InputError, WriteError
 
 #: Subcommand -> module under simulator.cli. Order is the help order.
 COMMANDS = {
@@ -74,10 +74,21 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the command line; returns the exit status."""
+    """Run the command line; returns the exit status.
+
+    0 success, 1 a failed validation, 2 bad input or an output that cannot be
+    written, 130 / 143 stopped by SIGINT / SIGTERM. A closed standard output
+    (``bogie modes | head -1``) is a normal end of output: status 0.
+    """
+    from simulator import interrupts
+
     argv = list(sys.argv[1:] if argv is None else argv)
     debug = "--debug" in argv
     logging.basicConfig(level=logging.DEBUG if debug else logging.WARNING, format="bogie: %(message)s")
+    interrupts.install()  # before any file exists
+    old_hook = sys.unraisablehook
+    if not debug:  # h5py reports failed closes of a broken file from destructors: one line is enough
+        sys.unraisablehook = lambda u: logging.debug("ignored in %r: %s", u.object, u.exc_value)
     try:
         parser = build_parser()
         args = parser.parse_args(argv)
@@ -88,10 +99,73 @@ def main(argv: list[str] | None = None) -> int:
     except InputError as exc:
         if debug:
             raise
-        print(f"bogie: error: {exc}", file=sys.stderr)
+        if isinstance(exc, WriteError):
+            _STATE["hard_exit"] = True
+        _print_error(str(exc))
+        return 2
+    except MemoryError:
+        if debug:
+            raise
+        _print_error("out of memory (the resource estimate did not foresee it); reduce the run")
+        return 2
+    except BrokenPipeError:
+        _silence_stdout()
+        return 0
+    except OSError as exc:  # a write no writer caught (ENOSPC, EIO, EACCES): one line
+        if debug:
+            raise
+        where = f"{exc.filename}: " if getattr(exc, "filename", None) else ""
+        _print_error(f"cannot write: {where}{exc.strerror or exc}")
         return 2
     except SystemExit as exc:  # --help, --version
         return int(exc.code or 0)
     except KeyboardInterrupt:
-        print("bogie: interrupted", file=sys.stderr)
-        return 130
+        status = interrupts.exit_status()
+        _print_error("interrupted" if status == 130 else "terminated (SIGTERM)", prefix="bogie: ")
+        return status
+    finally:
+        sys.unraisablehook = old_hook
+        interrupts.uninstall()
+
+
+#: Set when an output's writes failed: the console entry point then skips HDF5's shutdown.
+_STATE = {"hard_exit": False}
+
+
+def _print_error(message: str, prefix: str = "bogie: error: ") -> None:
+    try:
+        print(prefix + " ".join(message.split()), file=sys.stderr)
+    except (BrokenPipeError, OSError):
+        pass
+
+
+def _silence_stdout() -> None:
+    """Point stdout at /dev/null so that the interpreter's final flush does not fail again."""
+    import os
+
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):
+        pass
+
+
+def console_main() -> int:
+    """The ``bogie`` executable: :func:`main`, then exit; after a failed write without HDF5's shutdown
+    (which can crash on such a file), the lock and descriptors being released by the exit itself."""
+    import os
+
+    _STATE["hard_exit"] = False
+    code = main()
+    if _STATE["hard_exit"]:
+        for stream in (sys.stdout, sys.stderr):
+            try:
+                stream.flush()
+            except (OSError, ValueError):
+                pass
+        os._exit(code)
+    try:
+        sys.stdout.flush()
+    except BrokenPipeError:
+        _silence_stdout()
+    return code

@@ -9,7 +9,6 @@ from __future__ import annotations
 import argparse
 import contextlib
 import json
-import signal
 from typing import Any
 
 from simulator.errors import InputError
@@ -83,6 +82,9 @@ def simulation_options(p, *, integrator: str = "--method", outputs: bool = True,
     p.add_argument("--nonlinear", action="store_true",
                    help="nonlinear wheel-rail contact: contact.creep_law = vermeulen-johnson (saturation at mu Q) "
                         "and contact.flange_contact = true (other laws and values: --set contact.KEY=VALUE)")
+    p.add_argument("--allow-large", action="store_true",
+                   help="run even when the estimate exceeds the limits: 1e12 realisation-steps, the memory "
+                        "available, the free disk space (simulation.allow_large)")
     if outputs:
         outputs_option(p)
 
@@ -95,6 +97,8 @@ def simulation_overrides(args) -> dict:
         value = getattr(args, opt, None)
         if value is not None:
             out[key] = value
+    if getattr(args, "allow_large", False):
+        out["simulation.allow_large"] = True
     if getattr(args, "nonlinear", False):
         out["contact.creep_law"] = "vermeulen-johnson"
         out["contact.flange_contact"] = True
@@ -152,28 +156,24 @@ def parse_speeds(text: str, option: str = "--speeds") -> list[float]:
 
 @contextlib.contextmanager
 def stop_on_signals():
-    """SIGINT and SIGTERM set a flag, yielded as a callable for the engine to poll.
+    """SIGINT and SIGTERM stop a run at its next chunk (or sweep point); yields the poll.
 
-    Raising KeyboardInterrupt inside the handler can land in a garbage-collector
-    callback, where Python swallows it; the run instead stops at its next chunk
-    (or sweep point) and leaves its partial file. A second signal stops at once.
-    SIGINT is caught even where the shell started us with it ignored (a
-    background job).
+    The handlers are those :func:`simulator.interrupts.install` put in place when
+    the command started (installed here for the length of the run when it did
+    not): the run stops at its next chunk and leaves its partial file; a second
+    signal stops at once.
     """
-    stop = []
+    from simulator import interrupts
 
-    def on_term(signum, frame):
-        if stop:
-            raise KeyboardInterrupt
-        stop.append(signum)
-
-    old = signal.signal(signal.SIGTERM, on_term)
-    old_int = signal.signal(signal.SIGINT, on_term)
+    own = not interrupts.installed()
+    if own:
+        interrupts.install()
     try:
-        yield lambda: bool(stop)
+        with interrupts.polling() as poll:
+            yield poll
     finally:
-        signal.signal(signal.SIGTERM, old)
-        signal.signal(signal.SIGINT, old_int)
+        if own:
+            interrupts.uninstall()
 
 
 def run_with_progress(args, plan, output=None, *, welch: bool = False, on_open=None):

@@ -103,6 +103,7 @@ def run(args) -> int:
     if distributed_requested(args):
         return _run_distributed(args, s)
     plan = plan_from_scenario(s, allow_unstable=args.allow_unstable)
+    _check_disk(args, plan, s)
     from simulator.workflows.runs import RunOutput
 
     output = RunOutput(args.out, args.store, args.float32, args.compress, args.force, args.resume) \
@@ -124,6 +125,17 @@ def run(args) -> int:
     return 0
 
 
+def _check_disk(args, plan, s) -> None:
+    """Refuse a run file larger than the free space where it goes, before the file exists."""
+    if not args.out:
+        return
+    from simulator.engine.resources import check_disk
+    from simulator.io.runs import RunWriter
+
+    size = RunWriter.planned_size_bytes(plan.realisations, plan.n_record, args.store, args.float32, plan.outputs)
+    check_disk(size, args.out, allow_large=s["simulation.allow_large"])
+
+
 def _run_distributed(args, s) -> int:
     """On a Dask cluster. Histories: each task writes a part file beside --out, assembled here."""
     import sys
@@ -138,6 +150,7 @@ def _run_distributed(args, s) -> int:
         raise InputError("--threads is for in-process runs; a worker's numba threads are its "
                          "NUMBA_NUM_THREADS (docs/distributed.md)")
     plan = plan_from_scenario(s, allow_unstable=args.allow_unstable)
+    _check_disk(args, plan, s)
     from simulator.workflows.distributed import distributed_ensemble, distributed_run_file
 
     with executor_from_args(args, desc="blocks") as executor:

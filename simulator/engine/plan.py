@@ -39,6 +39,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from simulator.engine import resources
 from simulator.errors import InputError
 from simulator.model.contact import LINEAR, Contact
 from simulator.model.frequency_response import effective_band
@@ -324,6 +325,7 @@ def plan_run(
     contact: Contact | None = None,
     coarse_track: bool = True,
     welch_decimation: int | None = None,
+    allow_large: bool = False,
 ) -> RunPlan:
     """Resolve a run: step on the exact grid, warm-up, track band, checks.
 
@@ -344,6 +346,8 @@ def plan_run(
     welch_decimation : int, optional
         Decimation of the Welch estimates (default automatic; 1 estimates at the
         integration rate, as before the estimates were decimated).
+    allow_large : bool
+        Run beyond the work and memory limits of :mod:`simulator.engine.resources`.
 
     Raises
     ------
@@ -432,6 +436,8 @@ def plan_run(
                          f"{sigma_min:.4g} 1/s" + (")" if contact.is_linear else " of the linear model)"))
     n_warm = int(math.ceil(warm_up / dt_used - 1e-9))
     n_record = int(math.ceil(duration / dt_used - 1e-9))
+    # Before the track is planned: its grid (and the coarse-factor search) grows with the steps.
+    resources.check_work(realisations, n_warm + n_record, allow_large=allow_large)
 
     lam_band = (float(wavelength_band_m[0]), float(wavelength_band_m[1]))
     if not (0 < lam_band[0] < lam_band[1]):
@@ -459,6 +465,18 @@ def plan_run(
 
     track = TrackPlan(track_method, psd, spectral, measured if track_method == "measured" else None, amplitudes,
                       lam_band, coarse if spectral is not None else 1)
+    from simulator.engine._kernels import LANES
+    from simulator.engine.ensemble import BLOCK_REALISATIONS
+
+    track_samples = spectral.samples(dx) // track.coarse_factor if spectral is not None else 0
+    channels = len(outs) + 2  # the outputs and the two wheelset inputs
+    welch_bins = int(min(n_record, 2 ** 20))
+    resources.check_memory(
+        resources.run_memory_bytes(realisations, channels, -(-min(realisations, BLOCK_REALISATIONS) // LANES) * LANES,
+                                   track_samples,
+                                   welch_bins),
+        f"the run ({realisations} realisations, {track_samples:.4g} track samples per realisation)",
+        allow_large=allow_large)
     return RunPlan(
         params=params, speed=float(speed), outputs=outs, method=m.name, dt=dt_used, dt_requested=requested,
         n_a=n_a, n_warm=n_warm, n_record=n_record, realisations=realisations, seed=seed,
@@ -483,6 +501,7 @@ def plan_from_scenario(scenario, *, allow_unstable: bool = False, **changes) -> 
         "amplitudes": scenario["track.amplitudes"],
         "outputs": scenario["simulation.outputs"],
         "contact": scenario.contact,
+        "allow_large": scenario["simulation.allow_large"],
     }
     sim.update(changes)
     measured = None

@@ -16,6 +16,8 @@ import h5py
 import numpy as np
 
 from simulator.io import h5
+from simulator import interrupts
+from simulator.errors import WriteError
 from simulator.io.files import PartialFile
 from simulator.io.runs import RUN_FORMAT, RUN_FORMAT_VERSION, TIME_CHUNK, Run, history_group, write_scales
 
@@ -62,7 +64,9 @@ class SelectionWriter:
         self.path, self.partial = self.file.path, self.file.partial
         self._f = None
         try:
-            self._layout(run, channels, [int(r) for r in rows], times, dt, export_attrs)
+            with interrupts.critical():
+                self._check(h5.guarded(self._layout, run, channels, [int(r) for r in rows], times, dt,
+                                       export_attrs))
         except BaseException:
             self.abort()
             raise
@@ -129,13 +133,23 @@ class SelectionWriter:
 
     def write(self, channel: str, row: int, values: np.ndarray) -> None:
         """Row ``row`` (position in the selection) of ``channel``."""
-        self._ds[channel][row, :] = np.asarray(values, dtype=self._ds[channel].dtype)
+        def put():
+            self._ds[channel][row, :] = np.asarray(values, dtype=self._ds[channel].dtype)
+
+        self._check(h5.guarded(put))
+
+    def _check(self, failure: str | None) -> None:
+        if failure is not None:
+            self._broken = True
+            raise WriteError(f"cannot write {str(self.partial)!r}: {failure}; nothing was kept (an export is "
+                             "redone from its run file)")
 
     def close(self) -> Path:
+        self._check(h5.guarded(self._f.flush))
         f, self._f = self._f, None
         return h5.commit(f, self.file)
 
     def abort(self) -> None:
         """Close and delete the partial output (an export is cheap to redo)."""
         f, self._f = self._f, None
-        h5.release(f, self.file, keep=False)
+        h5.release(f, self.file, keep=False, flush=not getattr(self, "_broken", False))

@@ -55,6 +55,36 @@ def one_line(exc: BaseException) -> str:
     return " ".join(str(exc).split())
 
 
+def write_failure(exc: BaseException) -> str:
+    """Why a write failed, short: the OS's message when HDF5 quotes one ("No space left on device")."""
+    import re
+
+    text = one_line(exc)
+    m = re.search(r"errno = (\d+), error message = '([^']*)'", text)
+    return f"{m.group(2)} (errno {m.group(1)})" if m else text
+
+
+def guarded(write, *args) -> str | None:
+    """``write(*args)``; None, or why it failed (ENOSPC, EIO: :func:`write_failure`).
+
+    h5py reports the failed closes of the objects such a failure frees from their
+    destructors, straight to stderr: they are kept off it (the caller says it in one line).
+    """
+    import contextlib
+    import gc
+    import io
+
+    failure = None
+    with contextlib.redirect_stderr(io.StringIO()):
+        try:
+            write(*args)
+        except (OSError, RuntimeError) as exc:
+            failure = write_failure(exc)
+        if failure is not None:
+            gc.collect()
+    return failure
+
+
 def set_units(obj, units: str, long_name: str | None = None) -> None:
     """The CF attributes ``units`` and ``long_name`` of a dataset."""
     obj.attrs["units"] = units
@@ -178,16 +208,18 @@ def commit(f, target):
     return target.commit()
 
 
-def release(f, target, *, keep: bool, mark_incomplete: bool = False) -> None:
+def release(f, target, *, keep: bool, mark_incomplete: bool = False, flush: bool = True) -> None:
     """Close a writer's open file ``f`` (None: already closed) and release ``target``, its
     :class:`~simulator.io.files.PartialFile`: the partial is kept for ``--resume`` (``keep``, first
-    marked ``complete = False`` when ``mark_incomplete``) or deleted."""
+    marked ``complete = False`` when ``mark_incomplete``) or deleted. ``flush = False`` after a
+    failed write: nothing more is written."""
     try:
         if f is not None:
             try:
                 if mark_incomplete:
                     f.attrs["complete"] = False
-                f.flush()
+                if flush:
+                    f.flush()
             except Exception:  # a failing disk must not hide the error that brought us here
                 pass
             finally:

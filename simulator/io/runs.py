@@ -20,6 +20,8 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import gc
+import io
 import os
 import uuid
 from pathlib import Path
@@ -29,6 +31,8 @@ import numpy as np
 
 from simulator.errors import InputError
 from simulator.io import h5
+from simulator import interrupts
+from simulator.errors import DiskFullError, WriteError
 from simulator.io.files import PartialFile, partial_path
 
 RUN_FORMAT = "bogie-hunting-run"
@@ -305,6 +309,30 @@ def read_hunting(st) -> dict | None:
             **{k: h5.plain(g.attrs[k]) for k in ("threshold_m", "frequency_hz", "cycles")}}
 
 
+#: Room kept free beyond a block's histories: its statistics, checkpoints and HDF5 metadata.
+SPACE_MARGIN_BYTES = 16e6
+
+
+def _check_chunk_indexes(f) -> None:
+    """Walk every chunked dataset's index: a file whose last flush failed points beyond its end
+    (HDF5: "addr overflow") and raises here, before anything is appended to it."""
+    def visit(name, obj):
+        if isinstance(obj, h5py.Dataset) and obj.chunks is not None:
+            obj.id.get_num_chunks()
+
+    f.visititems(visit)
+
+
+def free_bytes(path) -> float:
+    """Free bytes on the filesystem of ``path`` (its directory); infinite when it cannot be read."""
+    import shutil
+
+    try:
+        return float(shutil.disk_usage(Path(path).parent if str(Path(path).parent) else ".").free)
+    except OSError:
+        return float("inf")
+
+
 class RunWriter:
     """Streams an ensemble into a run file (format "bogie-hunting-run" v2): an engine sink.
 
@@ -350,16 +378,30 @@ class RunWriter:
         self.wants_histories = store != "statistics"
         self.wants_states = store == "all"
         self.completed = 0
+        self._checked_to = 0
+        self._broken = False
         self._f = None
-        self.file = PartialFile(path, force=force, resume=resume, what="run")
-        self.path, self.partial = self.file.path, self.file.partial
+        with interrupts.critical():  # a signal waits until the layout is whole (or removed)
+            self.file = PartialFile(path, force=force, resume=resume, what="run")
+            self.path, self.partial = self.file.path, self.file.partial
+            self._open(plan, store, compression, resume, time_chunk, chunk_rows)
+
+    def _open(self, plan, store, compression, resume, time_chunk, chunk_rows) -> None:
         try:
             if resume:
                 self._f = h5.open_file(self.partial, "r+", "; delete it or start again with --force")
-                self._check_same_plan()
-                self.completed = int(self._f.attrs["completed_realisations"])
-                self._f.attrs["resumed"] = h5.now()
-                self._f.flush()
+                try:
+                    self._check_same_plan()
+                    self.completed = int(self._f.attrs["completed_realisations"])
+                    self._f["statistics/mean_square"][: self.completed]  # readable up to what it claims
+                    _check_chunk_indexes(self._f)
+                    self._f.attrs["resumed"] = h5.now()
+                    self._f.flush()
+                except InputError:
+                    raise
+                except (KeyError, OSError, RuntimeError, ValueError, TypeError) as exc:
+                    raise InputError(f"cannot resume {str(self.partial)!r}: it is damaged ({h5.one_line(exc)}); "
+                                     "start again with --force") from None
                 return
             self._f = f = h5.open_file(self.partial, "w")
             h5.stamp(f, RUN_FORMAT, RUN_FORMAT_VERSION)
@@ -375,7 +417,7 @@ class RunWriter:
             h5.write_parameters(f, plan.params)
             _create_layout(f, n_r=int(plan.realisations), time_axis=_TimeAxis(int(plan.n_record), float(plan.dt)),
                            realisations=np.arange(int(plan.realisations)), store=store, outputs=plan.outputs,
-                           dtype="f4" if float32 else "f8", compression=compression, time_chunk=int(time_chunk),
+                           dtype="f4" if self.float32 else "f8", compression=compression, time_chunk=int(time_chunk),
                            chunk_rows=int(chunk_rows))
             f.flush()
         except BaseException:
@@ -450,20 +492,66 @@ class RunWriter:
     def start(self, plan) -> None:
         pass
 
+    def _block_bytes(self, rows: int) -> float:
+        """Upper estimate of what one block of ``rows`` realisations adds to the file: every history
+        dataset's chunks (whole chunks, uncompressed)."""
+        if not self.wants_histories:
+            return 0.0
+        per_sample = 4 if self.float32 else 8
+        channels = len(channel_paths(self.store, self.plan.outputs))
+        n_t = -(-int(self.plan.n_record) // TIME_CHUNK) * TIME_CHUNK
+        rows = -(-int(rows) // CHUNK_ROWS) * CHUNK_ROWS + CHUNK_ROWS  # a chunk shared with the next block
+        return float(rows) * n_t * channels * per_sample
+
+    def _check_space(self, rows: slice) -> None:
+        """Before a block writes anything: stop, with the partial consistent, when the disk cannot take it.
+
+        The previous block ended with a flush that succeeded, so the partial holds
+        ``completed`` whole realisations and ``--resume`` continues it once there is room.
+        """
+        need = self._block_bytes(rows.stop - rows.start) + SPACE_MARGIN_BYTES
+        free = free_bytes(self.partial)
+        if free < need:
+            raise DiskFullError(f"not enough space for realisations {rows.start}..{rows.stop - 1}: they need about "
+                                f"{need / 1e6:.4g} MB, {free / 1e6:.4g} MB are free for {str(self.partial)!r}; "
+                                f"{self.completed} realisations are safe in it: free space and continue with "
+                                "--resume")
+
+    def _guarded(self, doing: str, write, *args) -> None:
+        """``write(*args)``; a failure (ENOSPC, EIO) becomes :meth:`_failed`."""
+        failure = h5.guarded(write, *args)
+        if failure is not None:
+            self._failed(failure, doing)
+
+    def _failed(self, reason: str, doing: str):
+        """A write that failed (ENOSPC, EIO): one line; the file is not flushed again (HDF5 may have
+        half-written its metadata), and ``--resume`` checks it before continuing."""
+        self._broken = True
+        raise WriteError(f"cannot write {str(self.partial)!r} ({doing}): {reason}; "
+                         f"{self.completed} realisations were stored before it; free space and try --resume "
+                         "(it refuses a damaged file in one line) or start again with --force") from None
+
     def accept(self, chunk) -> None:
+        rows = chunk.realisations
+        if chunk.step0 == 0 and rows.start >= self._checked_to:  # a new block begins
+            self._checked_to = rows.stop
+            self._check_space(rows)
         if not self.wants_histories or chunk.outputs is None:
             return
         f = self._f
-        rows = chunk.realisations
         rs = slice(rows.start, rows.stop)
         n_k = chunk.outputs.shape[2]
         if chunk.step0 + n_k > f["time"].shape[0]:
             raise ValueError(f"chunk steps {chunk.step0}:{chunk.step0 + n_k} beyond the planned "
                              f"{f['time'].shape[0]}")
-        _write_chunk(f, chunk, rs, self.names, self.wants_states)
+        self._guarded("histories", _write_chunk, f, chunk, rs, self.names, self.wants_states)
 
     def end_block(self, block) -> None:
         """Store a finished block: its mean squares, the accumulators' checkpoints, the count."""
+        with interrupts.critical():
+            self._guarded("end of a block", self._end_block, block)
+
+    def _end_block(self, block) -> None:
         f = self._f
         rows = slice(block.realisations.start, block.realisations.stop)
         f["statistics/mean_square"][rows] = np.asarray(block.mean_square, dtype=float)
@@ -489,6 +577,10 @@ class RunWriter:
 
     def write_summary(self, result) -> None:
         """Store the ensemble statistics of a finished :class:`~simulator.engine.ensemble.EnsembleResult`."""
+        with interrupts.critical():
+            self._guarded("summary", self._write_summary, result)
+
+    def _write_summary(self, result) -> None:
         st = self._f["statistics"]
         n = int(self._f.attrs["realisations"])
         ms = np.asarray(result.mean_square, dtype=float)
@@ -534,14 +626,24 @@ class RunWriter:
             self.abort()
             raise RuntimeError(f"run file closed with {self.completed} of {planned} realisations written; "
                                f"left {str(self.partial)!r} (complete = False)")
-        f.attrs["completed_realisations"] = self.completed
+        def mark():
+            f.attrs["completed_realisations"] = self.completed
+            f.attrs["complete"] = True
+            f.flush()
+
+        self._guarded("closing", mark)
         self._f = None
         return h5.commit(f, self.file)
 
     def abort(self) -> None:
-        """Flush and close, leaving PATH.partial with complete = False (Ctrl-C, SIGTERM)."""
+        """Flush and close, leaving PATH.partial with complete = False (Ctrl-C, SIGTERM); after a
+        failed write, close without flushing again."""
         f, self._f = self._f, None
-        h5.release(f, self.file, keep=True, mark_incomplete=True)
+        with contextlib.redirect_stderr(io.StringIO()) if self._broken else contextlib.nullcontext():
+            h5.release(f, self.file, keep=True, mark_incomplete=not self._broken, flush=not self._broken)
+            f = None
+            if self._broken:
+                gc.collect()
 
     def __enter__(self):
         return self
