@@ -18,7 +18,7 @@ from typing import Any, Callable
 from simulator.engine.methods import METHODS
 from simulator.errors import InputError
 from simulator.model.outputs import DEFAULT_OUTPUTS, resolve_outputs
-from simulator.model.parameters import PARAMETER_INFO, BogieParameters
+from simulator.model.parameters import MAGNITUDE_RANGE, PARAMETER_INFO, BogieParameters, magnitude_range
 from simulator.track.psd import CONVENTIONS, SPECTRA
 
 #: Name of the built-in default scenario (package data, same text as scenarios/y32-200kmh.toml).
@@ -127,10 +127,17 @@ _ASSESSMENT = {
                                    "Butterworth band-pass order per pass (applied forward and backward)"),
 }
 SCHEMA.update(_ASSESSMENT)
+def _parameter_key(name: str, unit: str, doc: str, kind: str) -> Key:
+    lo, hi = magnitude_range(name)
+    zero = kind != "positive"
+    return Key(_num, getattr(BogieParameters(), name),
+               lambda v: math.isfinite(v) and (lo <= v <= hi or (zero and v == 0.0)),
+               f"a number from {lo:.3g} to {hi:.3g} {unit}" + (" or 0" if zero else "")
+               + f" (a factor {MAGNITUDE_RANGE:.0e} around the Y32's)", f"{doc} [{unit}]")
+
+
 for _name, (_unit, _doc, _kind) in PARAMETER_INFO.items():
-    SCHEMA[f"vehicle.{_name}"] = Key(
-        _num, getattr(BogieParameters(), _name), _positive if _kind == "positive" else _non_negative,
-        "a number > 0" if _kind == "positive" else "a number >= 0", f"{_doc} [{_unit}]")
+    SCHEMA[f"vehicle.{_name}"] = _parameter_key(_name, _unit, _doc, _kind)
 
 TABLES = ("vehicle", "track", "simulation", "contact", "assessment", "sweep")
 
@@ -152,6 +159,9 @@ class Scenario:
     values: dict[str, Any]
     sweep: dict[str, Any] = dataclasses.field(default_factory=dict)
     source: str = "built-in"
+    #: False for a scenario read from a file's attributes (a run file's): it may not open the
+    #: files it names (track.file, track.psd_file), which could be anything on this machine.
+    opens_files: bool = True
 
     def __getitem__(self, key: str) -> Any:
         return self.values[key]
@@ -210,6 +220,7 @@ class Scenario:
         from simulator.io.psd_table import read_psd_table
         from simulator.track.psd import TabulatedPSD
 
+        self._may_open("track.psd_file")
         table = read_psd_table(self.values["track.psd_file"])
         return TabulatedPSD.from_table(table.wavenumber, table.psd, table.convention, self.values["track.convention"])
 
@@ -217,7 +228,13 @@ class Scenario:
         """The measured profile of ``track.file`` (:func:`simulator.io.measured.read_measured`)."""
         from simulator.io.measured import read_measured
 
+        self._may_open("track.file")
         return read_measured(self.values["track.file"], max_gap_m=max_gap_m)
+
+    def _may_open(self, key: str) -> None:
+        if not self.opens_files:
+            raise InputError(f"{self.source}: {key} = {self.values[key]!r} is not opened: a scenario stored in a "
+                             "file may not make this program open other files; use the scenario file itself")
 
     def with_overrides(self, overrides: dict[str, Any]) -> "Scenario":
         """A copy with some dotted keys replaced (validated)."""
@@ -225,7 +242,7 @@ class Scenario:
         for key, value in overrides.items():
             key = canonical_key(key)
             values[key] = _validate(key, value, "override")
-        return _finish(Scenario(values, dict(self.sweep), self.source))
+        return _finish(Scenario(values, dict(self.sweep), self.source, self.opens_files))
 
     def to_toml(self) -> str:
         """The full scenario as TOML text, every key written (the file's provenance)."""
@@ -382,8 +399,9 @@ def _finish(s: Scenario) -> Scenario:
     return s
 
 
-def parse_scenario(text: str, source: str = "<string>") -> Scenario:
-    """Parse and validate scenario TOML text.
+def parse_scenario(text: str, source: str = "<string>", *, opens_files: bool = True) -> Scenario:
+    """Parse and validate scenario TOML text (``opens_files = False``: text read from a file's
+    attributes, whose ``track.file`` and ``track.psd_file`` are never opened).
 
     Raises
     ------
@@ -418,7 +436,7 @@ def parse_scenario(text: str, source: str = "<string>") -> Scenario:
         else:
             raise InputError(f"{source}: line {_line_of(text, None, top)}: unknown key {top!r}; "
                              f"known top-level keys: speed_km_h and tables {', '.join(TABLES)}")
-    return _finish(Scenario(values, sweep, source))
+    return _finish(Scenario(values, sweep, source, opens_files))
 
 
 def load_scenario(path: str | Path | None = None) -> Scenario:

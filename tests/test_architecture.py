@@ -21,7 +21,7 @@ ROOT = Path(__file__).resolve().parents[1]
 PKG = ROOT / "simulator"
 
 #: Layers from the bottom up. A module's layer is its subpackage (or its name for a top-level module).
-LAYERS = ["errors", "model", "track", "signals", "engine", "io", "scenario", "analysis", "workflows", "plotting",
+LAYERS = ["errors", "interrupts", "model", "track", "signals", "engine", "io", "scenario", "analysis", "workflows", "plotting",
           "cli"]
 #: The package's front door and ``python -m simulator`` may import anything.
 EXEMPT = {"simulator", "simulator.__main__"}

@@ -100,7 +100,14 @@ def main(argv: list[str] | None = None) -> int:
         if debug:
             raise
         if isinstance(exc, WriteError):
+            # Nothing of the failed file may be freed now (HDF5 can crash closing it): the exception
+            # keeps its objects alive, the collector stops, and console_main ends the process.
+            import gc
+
             _STATE["hard_exit"] = True
+            if _STATE["console"]:
+                _STATE["keep"] = exc
+                gc.disable()
         _print_error(str(exc))
         return 2
     except MemoryError:
@@ -129,7 +136,7 @@ def main(argv: list[str] | None = None) -> int:
 
 
 #: Set when an output's writes failed: the console entry point then skips HDF5's shutdown.
-_STATE = {"hard_exit": False}
+_STATE = {"hard_exit": False, "console": False}
 
 
 def _print_error(message: str, prefix: str = "bogie: error: ") -> None:
@@ -155,9 +162,9 @@ def console_main() -> int:
     (which can crash on such a file), the lock and descriptors being released by the exit itself."""
     import os
 
-    _STATE["hard_exit"] = False
+    _STATE["hard_exit"], _STATE["console"] = False, True
     code = main()
-    if _STATE["hard_exit"]:
+    if _STATE["hard_exit"]:  # the garbage collector stays off until the process ends
         for stream in (sys.stdout, sys.stderr):
             try:
                 stream.flush()

@@ -148,6 +148,8 @@ def run(args) -> int:
         rows = parse_index_selection(args.realisations, n_r)
         k0, k1 = parse_time_window(args.time, dt, n_t)
         q = int(args.decimate)
+        if q > k1 - k0:  # its anti-alias filter (length about 20 q) would outgrow the selection itself
+            raise InputError(f"--decimate {q} exceeds the {k1 - k0} samples selected; accepted 1 to {k1 - k0}")
         dec = Decimator(q)
         n_out = -(-(k1 - k0) // q)
         if n_out < 1:

@@ -31,6 +31,9 @@ def run(args) -> int:
     from simulator.cli.common import scenario_from_args
     from simulator.errors import InputError
     from simulator.analysis.figures import add_monte_carlo, monte_carlo_scenario, monte_carlo_sweeps, paper_figures
+    from simulator.io.files import check_output_dir
+
+    check_output_dir(args.out)  # before any work
 
     t0 = time.perf_counter()
     if args.points is not None and args.points < 2:

@@ -227,6 +227,12 @@ def run(args) -> int:
             bar.n = done
             bar.refresh()
 
+    points_written = []
+
+    def on_point(*a):
+        writer.write_point(*a)
+        points_written.append(1)
+
     try:
         with stop_on_signals() as interrupted, _executor(args) as executor:
             if executor is not None and args.threads is not None:
@@ -234,13 +240,14 @@ def run(args) -> int:
                                  "NUMBA_NUM_THREADS (docs/distributed.md)")
             result = run_sweep(s, monte_carlo=args.monte_carlo, executor=executor, progress=progress,
                                threads=args.threads, mc_done=mc_done,
-                               on_point=writer.write_point if writer is not None else None,
+                               on_point=on_point if writer is not None else None,
                                interrupted=interrupted)
         if writer is not None:
             writer.finish(result)
     except BaseException:
         if writer is not None:
-            writer.abort()
+            # A failure before any point (an unreachable scheduler, bad input) leaves nothing to resume.
+            writer.abort(keep=bool(points_written) or bool(args.resume))
         raise
     finally:
         if bar is not None:

@@ -40,24 +40,54 @@ def fresh_validation(args, scenario, out=None):
 
 
 def file_validation(path):
+    """(plan, report, integrity problems) of a run file: checked against itself and its scenario, its
+    statistics recomputed from its histories where it stores them (simulator.analysis.recompute)."""
+    from simulator.analysis.recompute import compare_statistics, has_histories, statistics_from_histories
     from simulator.analysis.validation import validate
     from simulator.engine.plan import plan_from_scenario
+    from simulator.errors import InputError
     from simulator.io.runs import open_run
     from simulator.scenario import parse_scenario
 
-    with open_run(path) as runf:
-        scenario = parse_scenario(runf.scenario_text, f"{path} (scenario)")
+    with open_run(path, require_statistics=False) as runf:
+        scenario = parse_scenario(runf.scenario_text, f"{path} (scenario)", opens_files=False)
         _linear_only(scenario)
-        stats = runf.statistics
         plan = plan_from_scenario(scenario)
-        if "welch_psd" not in stats:
-            from simulator.errors import InputError
-
-            raise InputError(f"{path}: the run file holds no Welch statistics to validate")
+        _check_against_scenario(path, runf, plan)
+        stored = runf.statistics
+        problems: list[str] = []
+        if has_histories(runf, plan):
+            stats = statistics_from_histories(runf, plan)
+            if "mean_square" in stored:
+                problems = compare_statistics(stored, stats, str(runf.metadata.get("history_dtype", "float64")))
+            source = "recomputed from the stored histories" + (" (no statistics group)" if "mean_square" not in stored
+                                                               else "; the stored statistics agree" if not problems
+                                                               else "; the stored statistics DISAGREE")
+        else:
+            stats = stored
+            if "welch_psd" not in stats:
+                raise InputError(f"{path}: the run file holds neither histories nor Welch statistics to validate")
+            source = "as stored (the file holds no histories to recompute them from)"
         report = validate(plan, stats["mean_square"], stats["welch_frequency"], stats["welch_psd"],
                           int(stats["welch_nperseg"]), int(stats["welch_segments"]),
-                          predicted=stats.get("predicted"), decimation=int(stats.get("welch_decimation", 1)))
-    return plan, report
+                          decimation=int(stats.get("welch_decimation", 1)))
+    return plan, report, problems, source
+
+
+def _check_against_scenario(path, runf, plan) -> None:
+    """The attributes a run file states against what its own scenario plans: one line for a contradiction."""
+    from simulator.errors import InputError
+
+    meta = runf.metadata
+    checks = [("speed_m_s", meta.get("speed_m_s"), plan.speed), ("dt_s", meta.get("dt_s"), plan.dt),
+              ("realisations", meta.get("realisations"), plan.realisations),
+              ("stored steps", runf.n_time, plan.n_record), ("seed", meta.get("seed"), plan.seed)]
+    for what, have, want in checks:
+        if have is None:
+            continue
+        same = abs(float(have) - float(want)) <= 1e-9 * abs(float(want)) if isinstance(want, float) else have == want
+        if not same:
+            raise InputError(f"{path}: {what} = {have!r}, but the run's own scenario gives {want!r} (edited?)")
 
 
 def table(report) -> str:
@@ -91,16 +121,25 @@ def run(args) -> int:
     from pathlib import Path
 
     from simulator.cli.common import resolved_scenario
+    from simulator.io.files import check_output_dir
 
+    if args.report:
+        check_output_dir(args.report, "--report")  # before any work
     if args.scenario and Path(args.scenario).suffix.lower() in (".h5", ".hdf5"):
-        plan, report = file_validation(args.scenario)
-        payload = report.as_dict()
+        plan, report, problems, source = file_validation(args.scenario)
+        payload = {**report.as_dict(), "statistics_source": source, "integrity_problems": problems}
+        if problems:
+            payload["passed"] = False
         if args.report:
             from simulator.plotting import plot_validation
 
             plot_validation(args.report, report)
-        emit(args, payload, table(report))
-        return 0 if report.passed else 1
+        text = table(report) + f"\nstatistics {source}"
+        if problems:
+            text += "\n" + "\n".join(f"INTEGRITY: {p}" for p in problems) + "\nFAILED (the file was changed after it " \
+                "was written)"
+        emit(args, payload, text)
+        return 0 if report.passed and not problems else 1
     if args.speeds:
         return _speed_sweep(args)
     scenario = resolved_scenario(args)

@@ -486,6 +486,19 @@ def plan_run(
     )
 
 
+class UnreadProfile:
+    """The measured track of a scenario that may not open files (a run file's): the statistics of the run
+    are known without the profile; anything that needs its samples is refused in one line."""
+
+    def __init__(self, path: str):
+        self.path = path
+
+    def __getattr__(self, name: str):
+        if name.startswith("__"):
+            raise AttributeError(name)
+        raise InputError(f"the measured profile {self.path!r} named in a file's scenario is not opened")
+
+
 def plan_from_scenario(scenario, *, allow_unstable: bool = False, **changes) -> RunPlan:
     """:func:`plan_run` from a :class:`~simulator.scenario.Scenario` (``changes`` override it)."""
     sim = {
@@ -509,6 +522,7 @@ def plan_from_scenario(scenario, *, allow_unstable: bool = False, **changes) -> 
         # A gap in the measurement must not hide the shortest wavelength the band
         # needs (V / f_high): at most a quarter of it.
         max_gap = scenario.speed_m_s / sim["band_hz"][1] / 4
-        measured = scenario.measured_profile(max_gap_m=max_gap)
+        measured = scenario.measured_profile(max_gap_m=max_gap) if scenario.opens_files else \
+            UnreadProfile(scenario["track.file"])
     return plan_run(scenario.vehicle, scenario.speed_m_s, scenario.psd(), measured=measured,
                     allow_unstable=allow_unstable, scenario=scenario, **sim)

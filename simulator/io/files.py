@@ -57,6 +57,24 @@ def check_output_path(path: str | Path, *, force: bool = False, what: str = "out
     return path
 
 
+def check_output_dir(path: str | Path, what: str = "--out") -> Path:
+    """A directory to write several files into: refused when it exists as something else.
+
+    Created (with its parents) by the caller when it writes; returns the path.
+    """
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise InputError(f"{what} {str(path)!r} exists and is not a directory; give a directory")
+    p = path
+    while not p.exists():  # the nearest existing ancestor must be a writable directory
+        p = p.parent
+    if not p.is_dir():
+        raise InputError(f"{what} {str(path)!r}: {str(p)!r} is not a directory")
+    if not os.access(p, os.W_OK | os.X_OK):
+        raise InputError(f"{what} {str(path)!r}: {str(p)!r} is not writable")
+    return path
+
+
 class PartialFile:
     """An output being written as ``PATH.partial``, locked, renamed to ``PATH`` when complete.
 

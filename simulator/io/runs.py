@@ -22,6 +22,7 @@ import contextlib
 import dataclasses
 import gc
 import io
+import math
 import os
 import uuid
 from pathlib import Path
@@ -909,7 +910,51 @@ class Run:
         self.close()
 
 
-def open_run(path, *, allow_partial: bool = False) -> Run:
+def _check_self(f: h5py.File, name: str, require_statistics: bool) -> None:
+    """A run file against itself: counts, step, shapes; one line for the first contradiction."""
+    def bad(what: str):
+        raise InputError(f"{name!r} contradicts itself: {what} (edited or corrupted?)")
+
+    for required in ("time", "realisation") + (("statistics/mean_square",) if require_statistics else ()):
+        if required not in f:
+            raise InputError(f"{name!r} lacks the dataset {required!r} of a {RUN_FORMAT} file (corrupted?)")
+    n_r = h5.plain(f.attrs.get("realisations"))
+    if isinstance(n_r, bool) or not isinstance(n_r, int) or n_r < 1:
+        bad(f"realisations = {n_r!r} is not an integer >= 1")
+    if f["realisation"].shape != (n_r,):
+        bad(f"realisations = {n_r} but the realisation axis has {f['realisation'].shape[0]} entries")
+    done = h5.plain(f.attrs.get("completed_realisations", n_r))
+    if isinstance(done, bool) or not isinstance(done, int) or not 0 <= done <= n_r:
+        bad(f"completed_realisations = {done!r} is not an integer in 0..{n_r}")
+    if bool(h5.plain(f.attrs.get("complete", False))) and done != n_r:
+        bad(f"complete, but {done} of {n_r} realisations written")
+    dt = h5.plain(f.attrs.get("dt_s"))
+    if isinstance(dt, bool) or not isinstance(dt, (int, float)) or not (math.isfinite(dt) and dt > 0):
+        bad(f"dt_s = {dt!r} is not a finite step > 0")
+    n_t = f["time"].shape[0] if f["time"].ndim == 1 else -1
+    if n_t < 1:
+        bad(f"the time axis has shape {f['time'].shape}")
+    if n_t >= 2:
+        t01 = f["time"][:2]
+        if not abs(float(t01[1] - t01[0]) - dt) <= 1e-6 * dt:
+            bad(f"dt_s = {dt!r} but the time axis steps by {float(t01[1] - t01[0])!r}")
+    speed = h5.plain(f.attrs.get("speed_m_s", 1.0))
+    if isinstance(speed, bool) or not isinstance(speed, (int, float)) or not (math.isfinite(speed) and speed > 0):
+        bad(f"speed_m_s = {speed!r} is not a finite speed > 0")
+
+    def visit(path, obj):
+        top = path.split("/")[0]
+        if isinstance(obj, h5py.Dataset) and top in ("output", "input", "state", "acceleration") \
+                and path.count("/") == 1 and path.split("/")[1] not in ("time", "realisation"):
+            if obj.shape != (n_r, n_t):
+                bad(f"{path} has shape {obj.shape}, the axes ({n_r}, {n_t})")
+
+    f.visititems(visit)
+    if "statistics/mean_square" in f and f["statistics/mean_square"].shape[0] != n_r:
+        bad(f"statistics/mean_square has {f['statistics/mean_square'].shape[0]} rows for {n_r} realisations")
+
+
+def open_run(path, *, allow_partial: bool = False, require_statistics: bool = True) -> Run:
     """Open a run file for reading.
 
     Raises
@@ -936,9 +981,7 @@ def open_run(path, *, allow_partial: bool = False) -> Run:
                          f"{h5.one_line(exc)}") from None
     try:
         h5.check_format(f, name, RUN_FORMAT, RUN_FORMAT_VERSION)
-        for required in ("time", "realisation", "statistics/mean_square"):
-            if required not in f:
-                raise InputError(f"{name!r} lacks the dataset {required!r} of a {RUN_FORMAT} file (corrupted?)")
+        _check_self(f, name, require_statistics)
         if not bool(h5.plain(f.attrs.get("complete", False))) and not allow_partial:
             done = int(h5.plain(f.attrs.get("completed_realisations", 0)))
             total = h5.plain(f.attrs.get("realisations", "?"))

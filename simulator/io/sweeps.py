@@ -251,10 +251,11 @@ class SweepWriter:
         self._f = None
         return h5.commit(f, self.file)
 
-    def abort(self) -> None:
-        """Close, leaving PATH.partial with complete = False (continue it with resume=True)."""
+    def abort(self, keep: bool = True) -> None:
+        """Close, leaving PATH.partial with complete = False (continue it with resume=True); ``keep =
+        False`` deletes it (nothing was computed: a failure before the first point)."""
         f, self._f = self._f, None
-        h5.release(f, self.file, keep=True)
+        h5.release(f, self.file, keep=keep)
 
 
 def read_sweep_file(path, *, allow_partial: bool = False) -> dict:

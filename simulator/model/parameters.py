@@ -133,3 +133,16 @@ class BogieParameters:
 
 #: The Y32 bogie of the paper (section 3).
 Y32 = BogieParameters()
+
+
+#: A parameter given in a scenario or on the command line may lie this factor either side of the
+#: Y32's value: wider than any bogie, far from where the eigenvalue problem (products of up to four
+#: parameters) overflows or loses every digit. The API takes any finite value (limits such as
+#: k_x -> 0 are tested through it).
+MAGNITUDE_RANGE = 1e6
+
+
+def magnitude_range(name: str) -> tuple[float, float]:
+    """The (low, high) a user may give parameter ``name``: :data:`MAGNITUDE_RANGE` around the Y32's."""
+    ref = float(getattr(BogieParameters, name))
+    return ref / MAGNITUDE_RANGE, ref * MAGNITUDE_RANGE

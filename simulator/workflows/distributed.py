@@ -28,6 +28,7 @@ import contextlib
 import dataclasses
 import math
 import os
+import shutil
 import time
 import uuid
 from typing import Any, Callable, Iterator
@@ -503,7 +504,6 @@ def distributed_run_file(scenario, executor, out, *, plan=None, store: str = "hi
     once copied; the part directory is removed at the end, also after a
     failure (``OUT.partial`` is then left with ``complete`` False).
     """
-    import shutil
     from pathlib import Path
 
     from simulator.signals.spectra import WelchAccumulator
@@ -525,8 +525,9 @@ def distributed_run_file(scenario, executor, out, *, plan=None, store: str = "hi
             writer.abort()
             raise
         return result
-    writer = RunWriter(out, plan, store=store, float32=float32, compression=compression, force=force)
     parts_dir = out.with_name(out.name + ".parts").absolute()
+    claim_parts_dir(parts_dir)  # before the run file exists: a refusal writes nothing
+    writer = RunWriter(out, plan, store=store, float32=float32, compression=compression, force=force)
     acc = WelchAccumulator.for_plan(plan)
 
     def on_block(realisations, mean_square, checkpoints):
@@ -538,8 +539,6 @@ def distributed_run_file(scenario, executor, out, *, plan=None, store: str = "hi
         os.unlink(path)
 
     try:
-        shutil.rmtree(parts_dir, ignore_errors=True)  # a failed earlier run's leftovers
-        parts_dir.mkdir(parents=True)
         result = distributed_ensemble(scenario, executor, allow_unstable=allow_unstable, plan=plan, block=block,
                                       on_block=on_block,
                                       histories={"parts_dir": str(parts_dir), "store": store, "float32": float32})
@@ -551,6 +550,33 @@ def distributed_run_file(scenario, executor, out, *, plan=None, store: str = "hi
     finally:
         shutil.rmtree(parts_dir, ignore_errors=True)
     return result
+
+
+#: The file that marks a part directory as made by bogie-hunting (and so safe to remove).
+PARTS_MARKER = ".bogie-hunting-parts"
+
+
+def claim_parts_dir(parts_dir: Path) -> None:
+    """Create ``RUN.h5.parts/`` with its marker; a leftover of ours is emptied, anything else refused.
+
+    A directory without the marker, or a symlink, is someone else's: it is never
+    deleted (one line instead).
+    """
+    from simulator.errors import InputError
+
+    if parts_dir.is_symlink() or (parts_dir.exists() and not parts_dir.is_dir()):
+        raise InputError(f"{str(parts_dir)!r} exists and is not a directory this program made; remove or "
+                         "rename it (a distributed run keeps its part files there)")
+    if parts_dir.exists():
+        if not (parts_dir / PARTS_MARKER).is_file():
+            raise InputError(f"{str(parts_dir)!r} exists and was not made by bogie-hunting (no {PARTS_MARKER}); "
+                             "remove or rename it (a distributed run keeps its part files there)")
+        shutil.rmtree(parts_dir)  # a failed earlier run's leftovers
+    try:
+        parts_dir.mkdir()
+        (parts_dir / PARTS_MARKER).write_text("part files of a distributed bogie-hunting run; removed at its end\n")
+    except OSError as exc:
+        raise InputError(f"cannot create {str(parts_dir)!r}: {exc.strerror}") from None
 
 
 def distributed_ensemble(scenario, executor, *, allow_unstable: bool = False, block: int | None = None,

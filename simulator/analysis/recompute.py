@@ -1,0 +1,94 @@
+"""A run file's statistics recomputed from its stored histories, and compared with the stored ones.
+
+``bogie validate RUN.h5`` does not trust the ``statistics`` group: where the
+file holds the histories of every output and both wheelset inputs, the
+per-realisation band mean squares and the ensemble-mean Welch PSDs are formed
+again from them, by the same estimators the engine streams into (the Welch
+accumulator with the run's decimation), block by block and chunk by chunk so
+that memory stays flat. A stored statistic that differs from its recomputation
+by more than the storage precision allows means the file was changed after it
+was written; a file without a ``statistics`` group is validated from its
+histories alone.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from simulator.errors import InputError
+
+#: Relative agreement asked of a recomputed statistic: the histories' own rounding (float32:
+#: 2^-24 = 6e-8 per sample, float64: 1.1e-16) summed over a record, with room for the sum order:
+#: 1e-5 for float32 histories, 1e-9 for float64.
+REL_TOLERANCE = {"float32": 1e-5, "float64": 1e-9}
+#: Rows of one recomputation block and steps of one chunk read from the file.
+BLOCK_ROWS, CHUNK_STEPS = 64, 16384
+
+
+def has_histories(run, plan) -> bool:
+    """Whether the file stores every output's and both inputs' histories (all the statistics need)."""
+    names = list(plan.output_names) + ["eta_front", "eta_rear"]
+    try:
+        return all(run.resolve_channel(n) in run.channels for n in names)
+    except InputError:
+        return False
+
+
+def statistics_from_histories(run, plan) -> dict:
+    """The statistics of :attr:`simulator.io.runs.Run.statistics` that validation reads, recomputed.
+
+    Returns ``mean_square`` (N, n_y), ``welch_frequency``, ``welch_psd`` (n_y + 2, n_f),
+    ``welch_band_mean_square`` (N, n_y + 2), ``welch_nperseg``, ``welch_segments``,
+    ``welch_decimation``.
+    """
+    from simulator.engine.ensemble import Block, Chunk
+    from simulator.signals.spectra import WelchAccumulator
+
+    n_r, n_t = run.n_realisations, run.n_time
+    if n_t != plan.n_record:
+        raise InputError(f"{run.path}: {n_t} stored steps, but its scenario plans {plan.n_record}")
+    names = list(plan.output_names)
+    acc = WelchAccumulator.for_plan(plan)
+    ms = np.empty((n_r, len(names)))
+    for r0 in range(0, n_r, BLOCK_ROWS):
+        r1 = min(n_r, r0 + BLOCK_ROWS)
+        sumsq = np.zeros((r1 - r0, len(names)))
+        for k0 in range(0, n_t, CHUNK_STEPS):
+            k1 = min(n_t, k0 + CHUNK_STEPS)
+            y = np.stack([run.read(n, slice(r0, r1), slice(k0, k1)) for n in names], axis=1).astype(float)
+            front = run.read("eta_front", slice(r0, r1), slice(k0, k1)).astype(float)
+            rear = run.read("eta_rear", slice(r0, r1), slice(k0, k1)).astype(float)
+            sumsq += np.einsum("rck,rck->rc", y, y)
+            acc.accept(Chunk(range(r0, r1), k0, outputs=y, eta_front=front, eta_rear=rear))
+        acc.end_block(Block(range(r0, r1), sumsq / n_t))
+        if plan.track.band_limited:
+            ms[r0:r1] = sumsq / n_t
+        else:  # filter and measured tracks: the band statistic is the Welch band integral
+            ms[r0:r1] = np.asarray(acc.band_mean_square[-(r1 - r0):])[:, :len(names)]
+    return {"mean_square": ms, "welch_frequency": acc.freqs, "welch_psd": acc.mean_psd,
+            "welch_band_mean_square": np.asarray(acc.band_mean_square, dtype=float),
+            "welch_nperseg": acc.nperseg, "welch_segments": acc.segments, "welch_decimation": acc.decimation}
+
+
+def compare_statistics(stored: dict, recomputed: dict, dtype: str) -> list[str]:
+    """The stored statistics that differ from their recomputation (one line each; empty: they agree)."""
+    rel = REL_TOLERANCE.get(dtype, REL_TOLERANCE["float32"])
+    problems = []
+    for key in ("mean_square", "welch_psd", "welch_band_mean_square"):
+        if key not in stored:
+            problems.append(f"statistics/{key.replace('welch_', 'welch/')} is missing")
+            continue
+        a, b = np.asarray(stored[key], dtype=float), np.asarray(recomputed[key], dtype=float)
+        if a.shape != b.shape:
+            problems.append(f"statistics/{key.replace('welch_', 'welch/')} has shape {a.shape}, the histories "
+                            f"give {b.shape}")
+            continue
+        scale = np.maximum(np.abs(b), np.finfo(float).tiny)
+        worst = float(np.nanmax(np.abs(a - b) / scale)) if a.size else 0.0
+        if not worst <= rel:
+            problems.append(f"statistics/{key.replace('welch_', 'welch/')} differs from its recomputation from "
+                            f"the histories by {worst:.3g} relative (allowed {rel:g})")
+    for key in ("welch_nperseg", "welch_segments", "welch_decimation"):
+        if key in stored and int(stored[key]) != int(recomputed[key]):
+            problems.append(f"statistics/welch {key[6:]} = {stored[key]} but the histories give {recomputed[key]}")
+    return problems
