@@ -303,7 +303,12 @@ def test_5_embedded_scenario_files_are_not_opened(tmp_path, small_run, target):
         text = f.attrs["scenario"]
         text = text.decode() if isinstance(text, bytes) else text
         f.attrs["scenario"] = text.replace('psd = "ore-alignment"', f'psd = "measured"\nfile = "{target}"')
-    p = proc("validate", run)
+    def at_most_4_gb():  # a regression that reads /dev/zero must not take the machine with it
+        import resource
+
+        resource.setrlimit(resource.RLIMIT_AS, (4 << 30, 4 << 30))
+
+    p = proc("validate", run, preexec_fn=at_most_4_gb)
     _, err = p.communicate(timeout=60)  # a FIFO opened would hang here; /dev/zero would eat memory
     assert p.returncode == 2 and len(err.strip().splitlines()) == 1, err
 

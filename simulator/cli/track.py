@@ -15,6 +15,8 @@ def register(sub, name):
     p.add_argument("--method", choices=("spectral", "filter"), help="synthesis method (default: track.method)")
     p.add_argument("--plot", metavar="FILE.png", help="also plot the Welch PSD over the target PSD")
     p.add_argument("--force", action="store_true", help="overwrite an existing output")
+    p.add_argument("--allow-large", action="store_true",
+                   help="synthesise even when the estimate exceeds the memory available")
     p.add_argument("--quality", action="store_true",
                    help="print the spectrum's alignment standard deviation in the EN 13848 bands D1 (3-25 m) "
                         "and D2 (25-70 m); alone (without --out) nothing is synthesised")
@@ -64,6 +66,12 @@ def run(args) -> int:
         raise InputError(f"output {str(out)!r} exists; use --force to overwrite it")
     seed = s["simulation.seed"] if args.seed is None else args.seed
     method = args.method or s["track.method"]
+    n_float = args.length / args.dx + 1
+    from simulator.engine.resources import check_memory, run_memory_bytes
+
+    # the profiles, their spectra and the written copy: about 4 arrays of realisations x samples
+    check_memory(run_memory_bytes(0, 0, 4 * args.realisations, n_float), f"{args.realisations} profiles of "
+                 f"{n_float:.4g} samples", allow_large=args.allow_large)
     n = int(math.floor(args.length / args.dx + 1e-9)) + 1
     x = args.dx * np.arange(n)
     lam = (s["track.wavelength_min_m"], s["track.wavelength_max_m"])
