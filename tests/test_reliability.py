@@ -302,7 +302,9 @@ def test_5_embedded_scenario_files_are_not_opened(tmp_path, small_run, target):
     with h5py.File(run, "r+") as f:
         text = f.attrs["scenario"]
         text = text.decode() if isinstance(text, bytes) else text
-        f.attrs["scenario"] = text.replace('psd = "ore-alignment"', f'psd = "measured"\nfile = "{target}"')
+        edited = text.replace('psd = "ore-alignment"', 'psd = "measured"').replace('\nfile = ""', f'\nfile = "{target}"')
+        assert edited.count(target) == 1 and 'psd = "measured"' in edited
+        f.attrs["scenario"] = edited
     def at_most_4_gb():  # a regression that reads /dev/zero must not take the machine with it
         import resource
 
@@ -310,7 +312,35 @@ def test_5_embedded_scenario_files_are_not_opened(tmp_path, small_run, target):
 
     p = proc("validate", run, preexec_fn=at_most_4_gb)
     _, err = p.communicate(timeout=60)  # a FIFO opened would hang here; /dev/zero would eat memory
-    assert p.returncode == 2 and len(err.strip().splitlines()) == 1, err
+    # Not opened: it fails (its statistics are a spectral track's, not a measured one's) or is refused,
+    # in one line, without hanging on the FIFO or running out of memory on /dev/zero.
+    assert p.returncode in (1, 2), err
+    assert "out of memory" not in err and "Traceback" not in err, err
+    if p.returncode == 2:
+        assert len(err.strip().splitlines()) == 1 and "not opened" in err, err
+
+
+def test_5_the_reader_of_measured_profiles_is_never_called(tmp_path, small_run, monkeypatch, capsys):
+    import shutil
+
+    import simulator.io.measured as measured
+    import simulator.io.psd_table as psd_table
+
+    def opened(*a, **k):
+        raise AssertionError(f"a file named by a run file's scenario was opened: {a}")
+
+    monkeypatch.setattr(measured, "read_measured", opened)
+    monkeypatch.setattr(psd_table, "read_psd_table", opened)
+    for psd, key in (("measured", "file"), ("tabulated", "psd_file")):
+        run = tmp_path / f"{psd}.h5"
+        shutil.copy(small_run, run)
+        with h5py.File(run, "r+") as f:
+            text = f.attrs["scenario"]
+            text = text.decode() if isinstance(text, bytes) else text
+            f.attrs["scenario"] = text.replace('psd = "ore-alignment"', f'psd = "{psd}"').replace(
+                f'\n{key} = ""', f'\n{key} = "/etc/passwd"')
+        code, _, err = cli(capsys, "validate", run)
+        assert code in (1, 2) and "Traceback" not in err, err
 
 
 # 6. A resource estimate before any large allocation or file -----------------------------------------------
