@@ -211,14 +211,18 @@ def _vmax_init(w: _Code) -> None:
     w("vm0[l] = vmax[0, l0 + l]; vm1[l] = vmax[1, l0 + l]", 3)
 
 
-def _vmax_update(w: _Code, x: dict, indent: int) -> None:
+def _vmax_update(w: _Code, x: dict, indent: int, guard: bool = True) -> None:
     """max |y_i - eta_i| and max |y_i'/V - alpha_i| of step k, from the state in registers.
 
     ``x`` maps the state indices 2, 3, 4, 5, 8, 10 to expressions of x_k; uf0, ur0 are
     u_k. The comparison ``d > m`` is false for NaN, so NaN never replaces a maximum
-    (np.nanmax), and the select keeps the lane loop vectorisable.
+    (np.nanmax), and the select keeps the lane loop vectorisable. ``guard = False``: the
+    caller has tested ``want_vmax`` outside its own lane loop.
     """
-    w("if want_vmax:", indent)
+    if not guard:
+        indent -= 1
+    else:
+        w("if want_vmax:", indent)
     w(f"dv = abs({x[2]} - uf0)", indent + 1)
     w("vm0[l] = dv if dv > vm0[l] else vm0[l]", indent + 1)
     w(f"dv = abs({x[4]} - ur0)", indent + 1)
@@ -334,11 +338,17 @@ def gen_exact(w: _Code, wide: bool = False) -> None:
     for i in range(N):
         w(f"states[k, {i}, l0 + l] = xs[{i}, l] + b{i}_0 * uf0 + b{i}_1 * ur0", 4)
     _other_groups(w, "c", "dw", "ef0", "er0", 2, wide)
+    # The maxima in a lane loop of their own: a branch inside the state update's loop halved
+    # the exact kernels' speed (the loop no longer vectorised), want_vmax or not.
+    w("if want_vmax:", 2)
+    w("for l in range(LANES):", 3)
+    w("; ".join(f"x{j} = xs[{j}, l]" for j in (2, 3, 4, 5, 8, 10)), 4)
+    w("uf0 = ef0[l]; ur0 = er0[l]", 4)
+    _vmax_update(w, {i: f"x{i} + b{i}_0 * uf0 + b{i}_1 * ur0" for i in (2, 3, 4, 5, 8, 10)}, 4, guard=False)
     w("for l in range(LANES):", 2)
     X = [f"x{j}" for j in range(N)]
     w("; ".join(f"x{j} = xs[{j}, l]" for j in range(N)), 3)
     w("uf0 = ef0[l]; ur0 = er0[l]", 3)
-    _vmax_update(w, {i: f"x{i} + b{i}_0 * uf0 + b{i}_1 * ur0" for i in (2, 3, 4, 5, 8, 10)}, 3)  # x = w + g1 u
     _first_group(w, X, ["uf0", "ur0"], 3)
     for i in range(N):
         terms = _dot("p", i, X) + _dot("a", i, ["uf0", "ur0"])
@@ -450,12 +460,16 @@ def _modal_to_x(out, xs, t, g1, ef, er):
     w("for l in range(LANES):", 4)
     w("states[k, i, l0 + l] = ws[i, l]", 5)
     _other_groups(w, "ct", "dw", "ef0", "er0", 2, wide)
+    # x = t z + g1 u: the six rows the validity needs, in a lane loop of their own (see above)
+    w("if want_vmax:", 2)
+    w("for l in range(LANES):", 3)
+    w("; ".join(f"z{j} = xs[{j}, l]" for j in range(N)), 4)
+    w("uf0 = ef0[l]; ur0 = er0[l]", 4)
+    _vmax_update(w, {i: _sum([f"t{i}_{j} * z{j}" for j in range(N)] + [f"b{i}_0 * uf0", f"b{i}_1 * ur0"])
+                     for i in (2, 3, 4, 5, 8, 10)}, 4, guard=False)
     w("for l in range(LANES):", 2)
     w("; ".join(f"z{j} = xs[{j}, l]" for j in range(N)), 3)
     w("uf0 = ef0[l]; ur0 = er0[l]", 3)
-    # x = t z + g1 u: the six rows the validity needs
-    _vmax_update(w, {i: _sum([f"t{i}_{j} * z{j}" for j in range(N)] + [f"b{i}_0 * uf0", f"b{i}_1 * ur0"])
-                     for i in (2, 3, 4, 5, 8, 10)}, 3)
     _first_group(w, Z, ["uf0", "ur0"], 3)
     for i in range(N):
         q = 2 * (i // 2)  # first coordinate of i's 2x2 block

@@ -200,10 +200,10 @@ def _exact_block(blk, x, eta, n_a, n_steps, phi, gw, g1, c, dw, d, out, states, 
                 states[k, 9, l0 + l] = xs[9, l] + b9_0 * uf0 + b9_1 * ur0
                 states[k, 10, l0 + l] = xs[10, l] + b10_0 * uf0 + b10_1 * ur0
                 states[k, 11, l0 + l] = xs[11, l] + b11_0 * uf0 + b11_1 * ur0
-        for l in range(LANES):
-            x0 = xs[0, l]; x1 = xs[1, l]; x2 = xs[2, l]; x3 = xs[3, l]; x4 = xs[4, l]; x5 = xs[5, l]; x6 = xs[6, l]; x7 = xs[7, l]; x8 = xs[8, l]; x9 = xs[9, l]; x10 = xs[10, l]; x11 = xs[11, l]
-            uf0 = ef0[l]; ur0 = er0[l]
-            if want_vmax:
+        if want_vmax:
+            for l in range(LANES):
+                x2 = xs[2, l]; x3 = xs[3, l]; x4 = xs[4, l]; x5 = xs[5, l]; x8 = xs[8, l]; x10 = xs[10, l]
+                uf0 = ef0[l]; ur0 = er0[l]
                 dv = abs(x2 + b2_0 * uf0 + b2_1 * ur0 - uf0)
                 vm0[l] = dv if dv > vm0[l] else vm0[l]
                 dv = abs(x4 + b4_0 * uf0 + b4_1 * ur0 - ur0)
@@ -212,6 +212,9 @@ def _exact_block(blk, x, eta, n_a, n_steps, phi, gw, g1, c, dw, d, out, states, 
                 vm1[l] = dv if dv > vm1[l] else vm1[l]
                 dv = abs((x10 + b10_0 * uf0 + b10_1 * ur0) * inv_v - (x5 + b5_0 * uf0 + b5_1 * ur0))
                 vm1[l] = dv if dv > vm1[l] else vm1[l]
+        for l in range(LANES):
+            x0 = xs[0, l]; x1 = xs[1, l]; x2 = xs[2, l]; x3 = xs[3, l]; x4 = xs[4, l]; x5 = xs[5, l]; x6 = xs[6, l]; x7 = xs[7, l]; x8 = xs[8, l]; x9 = xs[9, l]; x10 = xs[10, l]; x11 = xs[11, l]
+            uf0 = ef0[l]; ur0 = er0[l]
             y0 = c0_0 * x0 + c0_1 * x1 + c0_2 * x2 + c0_3 * x3 + c0_4 * x4 + c0_5 * x5 + c0_6 * x6 + c0_7 * x7 + c0_8 * x8 + c0_9 * x9 + c0_10 * x10 + c0_11 * x11 + d0_0 * uf0 + d0_1 * ur0
             y1 = c1_0 * x0 + c1_1 * x1 + c1_2 * x2 + c1_3 * x3 + c1_4 * x4 + c1_5 * x5 + c1_6 * x6 + c1_7 * x7 + c1_8 * x8 + c1_9 * x9 + c1_10 * x10 + c1_11 * x11 + d1_0 * uf0 + d1_1 * ur0
             y2 = c2_0 * x0 + c2_1 * x1 + c2_2 * x2 + c2_3 * x3 + c2_4 * x4 + c2_5 * x5 + c2_6 * x6 + c2_7 * x7 + c2_8 * x8 + c2_9 * x9 + c2_10 * x10 + c2_11 * x11 + d2_0 * uf0 + d2_1 * ur0
@@ -415,10 +418,10 @@ def _exact_modal_block(blk, x, eta, n_a, n_steps, lam, gz, t, tinv, g1, ct, dw, 
             for i in range(12):
                 for l in range(LANES):
                     states[k, i, l0 + l] = ws[i, l]
-        for l in range(LANES):
-            z0 = xs[0, l]; z1 = xs[1, l]; z2 = xs[2, l]; z3 = xs[3, l]; z4 = xs[4, l]; z5 = xs[5, l]; z6 = xs[6, l]; z7 = xs[7, l]; z8 = xs[8, l]; z9 = xs[9, l]; z10 = xs[10, l]; z11 = xs[11, l]
-            uf0 = ef0[l]; ur0 = er0[l]
-            if want_vmax:
+        if want_vmax:
+            for l in range(LANES):
+                z0 = xs[0, l]; z1 = xs[1, l]; z2 = xs[2, l]; z3 = xs[3, l]; z4 = xs[4, l]; z5 = xs[5, l]; z6 = xs[6, l]; z7 = xs[7, l]; z8 = xs[8, l]; z9 = xs[9, l]; z10 = xs[10, l]; z11 = xs[11, l]
+                uf0 = ef0[l]; ur0 = er0[l]
                 dv = abs(t2_0 * z0 + t2_1 * z1 + t2_2 * z2 + t2_3 * z3 + t2_4 * z4 + t2_5 * z5 + t2_6 * z6 + t2_7 * z7 + t2_8 * z8 + t2_9 * z9 + t2_10 * z10 + t2_11 * z11 + b2_0 * uf0 + b2_1 * ur0 - uf0)
                 vm0[l] = dv if dv > vm0[l] else vm0[l]
                 dv = abs(t4_0 * z0 + t4_1 * z1 + t4_2 * z2 + t4_3 * z3 + t4_4 * z4 + t4_5 * z5 + t4_6 * z6 + t4_7 * z7 + t4_8 * z8 + t4_9 * z9 + t4_10 * z10 + t4_11 * z11 + b4_0 * uf0 + b4_1 * ur0 - ur0)
@@ -427,6 +430,9 @@ def _exact_modal_block(blk, x, eta, n_a, n_steps, lam, gz, t, tinv, g1, ct, dw, 
                 vm1[l] = dv if dv > vm1[l] else vm1[l]
                 dv = abs((t10_0 * z0 + t10_1 * z1 + t10_2 * z2 + t10_3 * z3 + t10_4 * z4 + t10_5 * z5 + t10_6 * z6 + t10_7 * z7 + t10_8 * z8 + t10_9 * z9 + t10_10 * z10 + t10_11 * z11 + b10_0 * uf0 + b10_1 * ur0) * inv_v - (t5_0 * z0 + t5_1 * z1 + t5_2 * z2 + t5_3 * z3 + t5_4 * z4 + t5_5 * z5 + t5_6 * z6 + t5_7 * z7 + t5_8 * z8 + t5_9 * z9 + t5_10 * z10 + t5_11 * z11 + b5_0 * uf0 + b5_1 * ur0))
                 vm1[l] = dv if dv > vm1[l] else vm1[l]
+        for l in range(LANES):
+            z0 = xs[0, l]; z1 = xs[1, l]; z2 = xs[2, l]; z3 = xs[3, l]; z4 = xs[4, l]; z5 = xs[5, l]; z6 = xs[6, l]; z7 = xs[7, l]; z8 = xs[8, l]; z9 = xs[9, l]; z10 = xs[10, l]; z11 = xs[11, l]
+            uf0 = ef0[l]; ur0 = er0[l]
             y0 = c0_0 * z0 + c0_1 * z1 + c0_2 * z2 + c0_3 * z3 + c0_4 * z4 + c0_5 * z5 + c0_6 * z6 + c0_7 * z7 + c0_8 * z8 + c0_9 * z9 + c0_10 * z10 + c0_11 * z11 + d0_0 * uf0 + d0_1 * ur0
             y1 = c1_0 * z0 + c1_1 * z1 + c1_2 * z2 + c1_3 * z3 + c1_4 * z4 + c1_5 * z5 + c1_6 * z6 + c1_7 * z7 + c1_8 * z8 + c1_9 * z9 + c1_10 * z10 + c1_11 * z11 + d1_0 * uf0 + d1_1 * ur0
             y2 = c2_0 * z0 + c2_1 * z1 + c2_2 * z2 + c2_3 * z3 + c2_4 * z4 + c2_5 * z5 + c2_6 * z6 + c2_7 * z7 + c2_8 * z8 + c2_9 * z9 + c2_10 * z10 + c2_11 * z11 + d2_0 * uf0 + d2_1 * ur0
@@ -776,10 +782,10 @@ def _exact_block_wide(blk, x, eta, n_a, n_steps, phi, gw, g1, c, dw, d, out, sta
                 sq[r0 + 1, l] += o1 * o1
                 ys[r0 + 2, l] = o2
                 sq[r0 + 2, l] += o2 * o2
-        for l in range(LANES):
-            x0 = xs[0, l]; x1 = xs[1, l]; x2 = xs[2, l]; x3 = xs[3, l]; x4 = xs[4, l]; x5 = xs[5, l]; x6 = xs[6, l]; x7 = xs[7, l]; x8 = xs[8, l]; x9 = xs[9, l]; x10 = xs[10, l]; x11 = xs[11, l]
-            uf0 = ef0[l]; ur0 = er0[l]
-            if want_vmax:
+        if want_vmax:
+            for l in range(LANES):
+                x2 = xs[2, l]; x3 = xs[3, l]; x4 = xs[4, l]; x5 = xs[5, l]; x8 = xs[8, l]; x10 = xs[10, l]
+                uf0 = ef0[l]; ur0 = er0[l]
                 dv = abs(x2 + b2_0 * uf0 + b2_1 * ur0 - uf0)
                 vm0[l] = dv if dv > vm0[l] else vm0[l]
                 dv = abs(x4 + b4_0 * uf0 + b4_1 * ur0 - ur0)
@@ -788,6 +794,9 @@ def _exact_block_wide(blk, x, eta, n_a, n_steps, phi, gw, g1, c, dw, d, out, sta
                 vm1[l] = dv if dv > vm1[l] else vm1[l]
                 dv = abs((x10 + b10_0 * uf0 + b10_1 * ur0) * inv_v - (x5 + b5_0 * uf0 + b5_1 * ur0))
                 vm1[l] = dv if dv > vm1[l] else vm1[l]
+        for l in range(LANES):
+            x0 = xs[0, l]; x1 = xs[1, l]; x2 = xs[2, l]; x3 = xs[3, l]; x4 = xs[4, l]; x5 = xs[5, l]; x6 = xs[6, l]; x7 = xs[7, l]; x8 = xs[8, l]; x9 = xs[9, l]; x10 = xs[10, l]; x11 = xs[11, l]
+            uf0 = ef0[l]; ur0 = er0[l]
             y0 = c0_0 * x0 + c0_1 * x1 + c0_2 * x2 + c0_3 * x3 + c0_4 * x4 + c0_5 * x5 + c0_6 * x6 + c0_7 * x7 + c0_8 * x8 + c0_9 * x9 + c0_10 * x10 + c0_11 * x11 + d0_0 * uf0 + d0_1 * ur0
             y1 = c1_0 * x0 + c1_1 * x1 + c1_2 * x2 + c1_3 * x3 + c1_4 * x4 + c1_5 * x5 + c1_6 * x6 + c1_7 * x7 + c1_8 * x8 + c1_9 * x9 + c1_10 * x10 + c1_11 * x11 + d1_0 * uf0 + d1_1 * ur0
             y2 = c2_0 * x0 + c2_1 * x1 + c2_2 * x2 + c2_3 * x3 + c2_4 * x4 + c2_5 * x5 + c2_6 * x6 + c2_7 * x7 + c2_8 * x8 + c2_9 * x9 + c2_10 * x10 + c2_11 * x11 + d2_0 * uf0 + d2_1 * ur0
@@ -967,10 +976,10 @@ def _exact_modal_block_wide(blk, x, eta, n_a, n_steps, lam, gz, t, tinv, g1, ct,
                 sq[r0 + 1, l] += o1 * o1
                 ys[r0 + 2, l] = o2
                 sq[r0 + 2, l] += o2 * o2
-        for l in range(LANES):
-            z0 = xs[0, l]; z1 = xs[1, l]; z2 = xs[2, l]; z3 = xs[3, l]; z4 = xs[4, l]; z5 = xs[5, l]; z6 = xs[6, l]; z7 = xs[7, l]; z8 = xs[8, l]; z9 = xs[9, l]; z10 = xs[10, l]; z11 = xs[11, l]
-            uf0 = ef0[l]; ur0 = er0[l]
-            if want_vmax:
+        if want_vmax:
+            for l in range(LANES):
+                z0 = xs[0, l]; z1 = xs[1, l]; z2 = xs[2, l]; z3 = xs[3, l]; z4 = xs[4, l]; z5 = xs[5, l]; z6 = xs[6, l]; z7 = xs[7, l]; z8 = xs[8, l]; z9 = xs[9, l]; z10 = xs[10, l]; z11 = xs[11, l]
+                uf0 = ef0[l]; ur0 = er0[l]
                 dv = abs(t2_0 * z0 + t2_1 * z1 + t2_2 * z2 + t2_3 * z3 + t2_4 * z4 + t2_5 * z5 + t2_6 * z6 + t2_7 * z7 + t2_8 * z8 + t2_9 * z9 + t2_10 * z10 + t2_11 * z11 + b2_0 * uf0 + b2_1 * ur0 - uf0)
                 vm0[l] = dv if dv > vm0[l] else vm0[l]
                 dv = abs(t4_0 * z0 + t4_1 * z1 + t4_2 * z2 + t4_3 * z3 + t4_4 * z4 + t4_5 * z5 + t4_6 * z6 + t4_7 * z7 + t4_8 * z8 + t4_9 * z9 + t4_10 * z10 + t4_11 * z11 + b4_0 * uf0 + b4_1 * ur0 - ur0)
@@ -979,6 +988,9 @@ def _exact_modal_block_wide(blk, x, eta, n_a, n_steps, lam, gz, t, tinv, g1, ct,
                 vm1[l] = dv if dv > vm1[l] else vm1[l]
                 dv = abs((t10_0 * z0 + t10_1 * z1 + t10_2 * z2 + t10_3 * z3 + t10_4 * z4 + t10_5 * z5 + t10_6 * z6 + t10_7 * z7 + t10_8 * z8 + t10_9 * z9 + t10_10 * z10 + t10_11 * z11 + b10_0 * uf0 + b10_1 * ur0) * inv_v - (t5_0 * z0 + t5_1 * z1 + t5_2 * z2 + t5_3 * z3 + t5_4 * z4 + t5_5 * z5 + t5_6 * z6 + t5_7 * z7 + t5_8 * z8 + t5_9 * z9 + t5_10 * z10 + t5_11 * z11 + b5_0 * uf0 + b5_1 * ur0))
                 vm1[l] = dv if dv > vm1[l] else vm1[l]
+        for l in range(LANES):
+            z0 = xs[0, l]; z1 = xs[1, l]; z2 = xs[2, l]; z3 = xs[3, l]; z4 = xs[4, l]; z5 = xs[5, l]; z6 = xs[6, l]; z7 = xs[7, l]; z8 = xs[8, l]; z9 = xs[9, l]; z10 = xs[10, l]; z11 = xs[11, l]
+            uf0 = ef0[l]; ur0 = er0[l]
             y0 = c0_0 * z0 + c0_1 * z1 + c0_2 * z2 + c0_3 * z3 + c0_4 * z4 + c0_5 * z5 + c0_6 * z6 + c0_7 * z7 + c0_8 * z8 + c0_9 * z9 + c0_10 * z10 + c0_11 * z11 + d0_0 * uf0 + d0_1 * ur0
             y1 = c1_0 * z0 + c1_1 * z1 + c1_2 * z2 + c1_3 * z3 + c1_4 * z4 + c1_5 * z5 + c1_6 * z6 + c1_7 * z7 + c1_8 * z8 + c1_9 * z9 + c1_10 * z10 + c1_11 * z11 + d1_0 * uf0 + d1_1 * ur0
             y2 = c2_0 * z0 + c2_1 * z1 + c2_2 * z2 + c2_3 * z3 + c2_4 * z4 + c2_5 * z5 + c2_6 * z6 + c2_7 * z7 + c2_8 * z8 + c2_9 * z9 + c2_10 * z10 + c2_11 * z11 + d2_0 * uf0 + d2_1 * ur0
