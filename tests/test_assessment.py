@@ -235,7 +235,8 @@ def test_assess_json_and_file(tmp_path):
 
 
 @pytest.mark.parametrize("argv, fragment", [
-    (["--set", "assessment.window_m=5000", "--duration", "20"], "longer than the assessed record"),
+    (["--set", "assessment.window_m=5000", "--duration", "20"], "longer than the record of 20 s"),  # before work
+    (["--speeds", "100:100:10", "--duration", "9"], "longer than the assessed record"),  # after the run: edges
     (["--speeds", "260:300:10"], "below the linear critical speed"),
     (["--set", "assessment.alpha=1.5"], "assessment.alpha"),
     (["--method", "fast"], "invalid choice"),

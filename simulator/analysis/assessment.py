@@ -257,6 +257,29 @@ class AssessmentPoint:
         return d
 
 
+def _check_total_work(scenario, speeds) -> None:
+    """The work of all speeds together against the limit of :mod:`simulator.engine.resources` (each
+    speed's plan checks its own): the steps of the fastest assessable speed, whose step is the finest."""
+    from simulator.engine import resources
+    from simulator.engine.plan import plan_from_scenario
+    from simulator.model.stability import critical_speed
+
+    limit = critical_speed(scenario.vehicle).speed if scenario.contact.is_linear else math.inf
+    runnable = [v for v in speeds if not (limit == limit and v >= limit)]
+    st = Settings.from_scenario(scenario)
+    duration = scenario["simulation.duration_s"]
+    for v in runnable:  # necessary, before any work (the filter edges are checked after the run)
+        if st.window_m / v >= duration:
+            raise InputError(f"the window of {st.window_m:g} m ({st.window_m / v:.3g} s at {v * 3.6:.4g} km/h) is "
+                             f"longer than the record of {duration:g} s: raise simulation.duration_s, lower "
+                             "assessment.window_m or the lowest speed")
+    if len(runnable) < 2:
+        return
+    plan = plan_from_scenario(scenario.with_overrides({"speed_km_h": max(runnable) * 3.6}))
+    resources.check_work(len(runnable) * plan.realisations, plan.n_warm + plan.n_record,
+                         allow_large=scenario["simulation.allow_large"])
+
+
 def assess_speed(scenario, speed_m_s: float, methods=("simplified", "normal"), *, threads=None,
                  progress=None, interrupted=None) -> AssessmentPoint:
     """Simulate the scenario's ensemble at one speed and evaluate the criteria of ``methods``."""
@@ -383,6 +406,7 @@ def assess(scenario, speeds_m_s, method: str = "both", *, threads=None, progress
             raise InputError(f"no speed of {', '.join(f'{v * 3.6:g}' for v in speeds)} km/h is below the linear "
                              f"critical speed {vc.speed * 3.6:.2f} km/h: the linear model has nothing to assess "
                              "(lower the speeds, or use a nonlinear contact: --nonlinear)")
+    _check_total_work(scenario, speeds)
     points = []
     for i, v in enumerate(speeds):
         points.append(assess_speed(scenario, v, methods, threads=threads, interrupted=interrupted))
