@@ -136,3 +136,33 @@ def test_interrupted_run_leaves_partial_and_resume_completes(tmp_path):
         for name in ("output/frame_acceleration_rear", "input/eta_front", "statistics/mean_square", "statistics/rms",
                      "statistics/welch/psd"):
             np.testing.assert_array_equal(a[name][()], b[name][()], err_msg=name)
+
+
+def test_unstable_run_stops_at_the_step_and_writes_nan_after(capsys, tmp_path):
+    # Issue 16, item 1: a realisation that leaves the flange clearance stops at that step; every
+    # history (inputs, outputs, states) is finite up to it and NaN from it; the stop times are
+    # printed, in the JSON and stored on the record's time axis.
+    out = tmp_path / "u.h5"
+    code = main(["simulate", "--speed", "270", "--allow-unstable", "--warm-up", "0.5", "--realisations", "4",
+                 "--duration", "20", "--store", "all", "--out", str(out), "--json", "--quiet"])
+    d = json.loads(capsys.readouterr().out)
+    assert code == 0
+    stops = d["stop_time_s"]
+    assert len(stops) == 4 and all(t is not None and 0 < t < 20 for t in stops)  # 270 km/h > V_c: all grow
+    with h5py.File(out) as f:
+        dt = f.attrs["dt_s"]
+        np.testing.assert_array_equal(f["statistics/stop_time"][()], stops)
+        for r, t in enumerate(stops):
+            k = int(round(t / dt))
+            for name in ("output/frame_acceleration_rear", "input/eta_front", "input/eta_rear", "state/y_1",
+                         "state/alpha_2_dot"):
+                row = f[name][r]
+                assert np.all(np.isfinite(row[:k])) and np.all(np.isnan(row[k:])), (r, name)
+            # the step it stopped at is the first with |y_i - eta_i| above the 7.5 mm clearance
+            rel = np.maximum(np.abs(f["state/y_1"][r, :k + 1] - f["input/eta_front"][r, :k + 1]),
+                             np.abs(f["state/y_2"][r, :k + 1] - f["input/eta_rear"][r, :k + 1]))
+            assert np.all(rel[:k] <= 7.5e-3)
+    main(["simulate", "--speed", "270", "--allow-unstable", "--warm-up", "0.5", "--realisations", "4",
+          "--duration", "20", "--quiet"])
+    text = capsys.readouterr().out
+    assert "stopped at the flange clearance: 4 of 4 realisations: 0 at" in text

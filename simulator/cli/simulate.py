@@ -82,6 +82,13 @@ def table(result) -> str:
                          f"95 % interval {100 * h['ci95'][0]:.3g}-{100 * h['ci95'][1]:.3g} %)"
                          + (f", median onset {h['median_onset_s']:.3g} s" if h["median_onset_s"] is not None else "")
                          + f"; rule: {h['rule']}")
+    if d.get("stop_time_s") is not None:
+        stops = d["stop_time_s"]
+        stopped = [(i, t) for i, t in enumerate(stops) if t is not None]
+        lines.append(f"stopped at the flange clearance: {len(stopped)} of {len(stops)} realisations"
+                     + (": " + ", ".join(f"{i} at {t:.4g} s" for i, t in stopped[:20])
+                        + (", ..." if len(stopped) > 20 else "") if stopped else "")
+                     + " (from the end of the warm-up; their histories are NaN from there)")
     lines += [f"note: {n}" for n in d["notes"]]
     lines += [f"warning: {w}" for w in d["warnings"]]
     return "\n".join(lines)

@@ -138,6 +138,22 @@ class Chunk:
         return self._states
 
 
+def _stopped_chunk(realisations, j, m, y_out, rows, s, n_a, n_r, states, stop_step) -> "Chunk":
+    """A growth run's chunk with explicit arrays, NaN from each stopped realisation's stop step on."""
+    outputs = np.ascontiguousarray(y_out[:m, :, :n_r].transpose(2, 1, 0)) if y_out is not None else None
+    front = np.ascontiguousarray(rows[n_a:n_a + s * m:s, :n_r].T)
+    rear = np.ascontiguousarray(rows[0:s * m:s, :n_r].T)
+    st = np.ascontiguousarray(states[:m, :, :n_r].transpose(2, 1, 0)) if states is not None else None
+    for lane in np.nonzero(stop_step >= 0)[0]:
+        k0 = max(0, int(stop_step[lane]) - j)
+        for a in (outputs, st):
+            if a is not None:
+                a[lane, :, k0:] = np.nan
+        front[lane, k0:] = np.nan
+        rear[lane, k0:] = np.nan
+    return Chunk(realisations, j, outputs, front, rear, st)
+
+
 @dataclasses.dataclass
 class Block:
     """A finished block of realisations, as the consumers receive it.
@@ -149,7 +165,8 @@ class Block:
         Per-realisation band mean square of every output (NaN for a
         realisation that stopped).
     stop_time : ndarray (n_r,) or None
-        Growth runs: when each realisation left the bound [s] (NaN: never).
+        Growth runs: when each realisation left the bound [s], from the end of the warm-up (the
+        time of its first NaN sample; NaN: never).
     checkpoints : dict
         Accumulator name -> its resumable state after this block.
     """
@@ -271,6 +288,8 @@ class EnsembleResult:
             "stability_limit_s": p.stability_limit if math.isfinite(p.stability_limit) else None,
             "max_wheelset_lateral_displacement_m": _finite_or_none(self.max_wheelset_displacement),
             "max_creepage": _finite_or_none(self.max_creepage),
+            **({} if self.growth_stop_time is None else
+               {"stop_time_s": [_finite_or_none(float(v)) for v in self.growth_stop_time]}),
             "notes": list(p.notes), "warnings": list(self.warnings),
             **({} if p.linear else {"model": "nonlinear contact", "contact": dataclasses.asdict(p.contact),
                                     **self.summaries}),
@@ -616,6 +635,7 @@ def run_ensemble(
         vmax = None if growth else np.zeros((2, lanes))
         keep_states = want_states_consumer or growth
         alive = np.ones(n_r, dtype=bool)
+        stop_step = np.full(n_r, -1)  # growth: the recorded step at which each realisation left the bound
         t_engine += time.perf_counter() - tb
         out_buf = np.empty((chunk_steps, n_y, lanes)) if want_hist else None
         st_buf = np.empty((chunk_steps, 12, lanes)) if keep_states else None
@@ -642,11 +662,19 @@ def run_ensemble(
                 over = (y.max(axis=1) > bound) & alive[None, :]
                 for lane in np.nonzero(over.any(axis=0))[0]:
                     step = int(np.argmax(over[:, lane]))
-                    stop_time[r0 + lane] = (k + step) * plan.dt
+                    stop_time[r0 + lane] = (j + step) * plan.dt  # on the record's time axis
+                    stop_step[lane] = j + step
                     alive[lane] = False
                     x[:, lane] = 0.0
                     source.silence(lane)
-            if engine_consumers:
+            if engine_consumers and growth and not alive.all():
+                # Every history of a stopped realisation ends at the step that left the bound: NaN from
+                # there on, inputs, outputs and states together (docs/file-format.md).
+                chunk = _stopped_chunk(range(r0, r1), j, m, y_out if want_hist else None, rows, s, n_a, n_r,
+                                       st if want_states_consumer else None, stop_step)
+                for c in engine_consumers:
+                    c.accept(chunk)
+            elif engine_consumers:
                 # the kernels' buffers, handed over as they are: each consumer takes the layout it needs
                 chunk = Chunk(range(r0, r1), j, kernel=KernelView(
                     y_out if want_hist else None, rows[:s * m + 1 + n_a], s, n_a, n_r,
