@@ -444,7 +444,7 @@ def load_scenario(path: str | Path | None = None) -> Scenario:
     if path is None:
         text = default_scenario_text()
         return parse_scenario(text, "built-in " + DEFAULT_SCENARIO)
-    path = Path(path)
+    path = resolve_scenario_path(path)
     text = read_text_file(path, "scenario file", MAX_SCENARIO_CHARS)
     scenario = parse_scenario(text, str(path))
     for key in ("track.file", "track.psd_file"):
@@ -488,6 +488,26 @@ def read_text_file(path: Path, what: str, max_chars: int) -> str:
         return data.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise InputError(f"{what} {str(path)!r} is not UTF-8 text (byte {exc.start})") from None
+
+
+def shipped_scenarios() -> dict[str, Path]:
+    """The scenarios installed with the package (``scenarios/`` of the repository): name -> path."""
+    root = Path(str(resources.files("simulator").joinpath("data", "scenarios")))
+    return {p.stem: p for p in sorted(root.glob("*.toml"))} if root.is_dir() else {}
+
+
+def resolve_scenario_path(path: str | Path) -> Path:
+    """A scenario file: ``path`` itself when it exists, else the shipped scenario of that name
+    (``smoke``, ``smoke.toml``); one line listing the shipped names when neither exists."""
+    path = Path(path)
+    if path.exists() or path.is_symlink() or len(path.parts) > 1:
+        return path
+    shipped = shipped_scenarios()
+    name = path.name[:-5] if path.name.endswith(".toml") else path.name
+    if name in shipped:
+        return shipped[name]
+    raise InputError(f"scenario file {str(path)!r} does not exist, nor is it a shipped scenario "
+                     f"({', '.join(shipped) or 'none installed'}; bogie scenarios lists them)")
 
 
 def default_scenario_text() -> str:

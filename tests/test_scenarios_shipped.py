@@ -92,3 +92,42 @@ def test_measured_example_profile():
     assert np.allclose(np.diff(prof.x), 0.25) and prof.x[-1] >= 2000.0
     rms = float(np.sqrt(np.mean(prof.eta ** 2)))
     assert 2e-4 < rms < 5e-3  # millimetres: alignment in metres, as the header says
+
+
+def test_every_shipped_scenario_is_installed_and_found_by_name(capsys, tmp_path, monkeypatch):
+    # Issue 16, item 3: scenarios/ travels with the package (simulator/data/scenarios links to it,
+    # and a wheel carries copies), and every command takes a shipped scenario by name.
+    from simulator.scenario import shipped_scenarios
+
+    shipped = shipped_scenarios()
+    assert sorted(shipped) == sorted(p.stem for p in SCENARIOS.glob("*.toml"))
+    for name, path in shipped.items():
+        assert path.read_bytes() == (SCENARIOS / f"{name}.toml").read_bytes(), name
+    monkeypatch.chdir(tmp_path)  # outside the repository
+    assert main(["scenarios"]) == 0
+    out = capsys.readouterr().out
+    assert all(name in out for name in shipped)
+    assert main(["critical-speed", "smoke", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["critical_speed_m_s"] > 0
+    assert main(["simulate", "measured-track-example.toml", "--json", "--quiet", "--realisations", "2",
+                 "--duration", "5"]) == 0  # its profile is found beside the installed scenario
+    capsys.readouterr()
+
+
+def test_scenarios_copies_a_scenario_with_its_files(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert main(["scenarios", "tabulated-psd", "--out", "mine"]) == 0
+    assert "wrote" in capsys.readouterr().out
+    assert (tmp_path / "mine" / "tabulated-psd.toml").is_file()
+    assert (tmp_path / "mine" / "data" / "ore-low-tabulated.csv").is_file()
+    assert main(["predict", "mine/tabulated-psd.toml", "--json"]) == 0  # the copy runs where it is
+    capsys.readouterr()
+    code = main(["scenarios", "tabulated-psd", "--out", "mine"])
+    err = capsys.readouterr().err
+    assert code == 2 and "exists; use --force" in err and len(err.strip().splitlines()) == 1
+    code = main(["scenarios", "nosuch"])
+    err = capsys.readouterr().err
+    assert code == 2 and "no shipped scenario 'nosuch'" in err
+    code = main(["simulate", "nosuch"])
+    err = capsys.readouterr().err
+    assert code == 2 and "nor is it a shipped scenario" in err and len(err.strip().splitlines()) == 1

@@ -31,6 +31,7 @@ COMMANDS = {
     "bifurcation": "bifurcation",
     "assess": "assess",
     "figures": "figures",
+    "scenarios": "scenarios",
 }
 
 
@@ -51,6 +52,7 @@ EXAMPLES = {
     "bifurcation": "bogie bifurcation --nonlinear --speeds 150:300:10 --out bif.h5",
     "assess": "bogie assess --speeds 100:250:10 --method both --level high --out assess.h5",
     "figures": "bogie figures --out figures/ --format pdf --monte-carlo",
+    "scenarios": "bogie scenarios; bogie simulate smoke; bogie scenarios measured-track-example --out mine/",
 }
 
 
