@@ -52,6 +52,11 @@ def plot_track_psd(path, eta: np.ndarray, dx: float, psd, wavelength_band=None, 
 POINT_LABELS = {"centre": "frame centre", "front": "above front wheelset", "rear": "above rear wheelset"}
 
 
+def _label(name: str) -> str:
+    """A channel's label: the frame's points by where they are, any other output by its name."""
+    return POINT_LABELS.get(name.removeprefix("frame_acceleration_"), name)
+
+
 def plot_validation(directory, report) -> list[Path]:
     """PNG plots of a validation report: each output's ensemble Welch PSD with its 99 %
     chi-square band over the window-smoothed prediction, and the r.m.s. with error bars."""
@@ -70,7 +75,7 @@ def plot_validation(directory, report) -> list[Path]:
         ax.semilogy(f[sel], report.estimate[i][sel], lw=0.8, label="ensemble Welch estimate")
         ax.semilogy(f[sel], ref, "k", lw=1.0, label="frequency domain (window-smoothed)")
         unit = "(m/s$^2$)$^2$/Hz" if i < 3 else "m$^2$/Hz"
-        ax.set_ylabel(f"{POINT_LABELS.get(name, name)}\n[{unit}]")
+        ax.set_ylabel(f"{_label(name)}\n[{unit}]")
         ax.grid(True, which="both", alpha=0.3)
     axes[0].legend(fontsize=8)
     axes[0].set_title(f"one-sided PSD per Hz, convention '{report.convention}', {report.realisations} "
@@ -83,7 +88,7 @@ def plot_validation(directory, report) -> list[Path]:
                 yerr=[c.rms_limit * c.standard_error for c in report.channels], fmt="o", capsize=4,
                 label="ensemble r.m.s. +- t SE")
     ax.plot(x, [c.predicted for c in report.channels], "ks", mfc="none", label="eq. (18)")
-    ax.set_xticks(x, [POINT_LABELS[c.name] for c in report.channels])
+    ax.set_xticks(x, [_label(c.name) for c in report.channels])
     ax.set_ylabel("r.m.s. lateral acceleration [m/s$^2$]")
     ax.set_title(f"band {report.band_hz[0]:.3g}-{report.band_hz[1]:.3g} Hz, convention '{report.convention}'")
     ax.legend()

@@ -287,8 +287,22 @@ def canonical_key(key: str) -> str:
     if key in PARAMETER_INFO:
         return f"vehicle.{key}"
     if key not in SCHEMA:
-        raise InputError(f"unknown scenario key {key!r}; known: {', '.join(SCHEMA)}")
+        raise InputError(f"unknown scenario key {key!r}{did_you_mean(key, [*SCHEMA, *PARAMETER_INFO])}; known: "
+                         f"{', '.join(SCHEMA)}")
     return key
+
+
+def did_you_mean(word: str, choices) -> str:
+    """``" (did you mean 'k_x'?)"`` for the closest of ``choices``, or ``""``; case and underscores
+    ignored, so ``kx`` finds ``k_x`` and ``KAPPA`` finds ``kappa``."""
+    import difflib
+
+    norm = {c.lower().replace("_", "").replace("-", ""): c for c in choices}
+    key = str(word).lower().replace("_", "").replace("-", "")
+    if key in norm:
+        return f" (did you mean {norm[key]!r}?)"
+    close = difflib.get_close_matches(key, list(norm), n=1, cutoff=0.75)
+    return f" (did you mean {norm[close[0]]!r}?)" if close else ""
 
 
 def _type_name(t) -> str:
@@ -429,12 +443,13 @@ def parse_scenario(text: str, source: str = "<string>", *, opens_files: bool = T
                 if dotted not in SCHEMA:
                     known = [k.split(".", 1)[1] for k in SCHEMA if k.startswith(top + ".")]
                     raise InputError(f"{source}: line {_line_of(text, top, key)}: unknown key {key!r} "
-                                     f"in [{top}]; known: {', '.join(known)}")
+                                     f"in [{top}]{did_you_mean(key, known)}; known: {', '.join(known)}")
                 values[dotted] = _validate(dotted, value, source, _line_of(text, top, key))
         elif top in SCHEMA:
             values[top] = _validate(top, item, source, _line_of(text, None, top))
         else:
-            raise InputError(f"{source}: line {_line_of(text, None, top)}: unknown key {top!r}; "
+            raise InputError(f"{source}: line {_line_of(text, None, top)}: unknown key {top!r}"
+                             f"{did_you_mean(top, ['speed_km_h', *TABLES])}; "
                              f"known top-level keys: speed_km_h and tables {', '.join(TABLES)}")
     return _finish(Scenario(values, sweep, source, opens_files))
 

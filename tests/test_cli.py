@@ -2,6 +2,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from simulator.cli import main
@@ -76,7 +77,7 @@ def test_predict_writes_curves(tmp_path, capsys):
     (["predict", "--convention", "two-sided"], "track.convention"),
     (["predict", "no-such-file.toml"], "does not exist"),
     (["modes", "--speed", "abc"], "invalid float value"),
-    (["frobnicate"], "invalid choice"),
+    (["frobnicate"], "unknown command 'frobnicate'"),
 ])
 def test_bad_input_one_line_exit_2(capsys, argv, fragment):
     code, out, err = run(capsys, *argv)
@@ -105,3 +106,71 @@ def test_help_and_version(capsys):
     assert run(capsys, "--help")[0] == 0
     code, out, _ = run(capsys, "--version")
     assert code == 0 and "bogie-hunting" in out
+
+
+# Issue 16: a command line that helps ------------------------------------------------------------------
+
+def test_misspelt_keys_and_commands_get_a_suggestion(capsys, tmp_path):
+    from simulator.cli import main
+
+    cases = [(["critical-speed", "--set", "kx=20e6"], "(did you mean 'k_x'?)"),
+             (["simulat"], "(did you mean 'simulate'?)"),
+             (["critical-speed", "--set", "track.levl=high"], "(did you mean 'track.level'?)")]
+    bad = tmp_path / "v.toml"
+    bad.write_text("[vehicel]\nk_x = 1\n")
+    cases.append((["critical-speed", str(bad)], "(did you mean 'vehicle'?)"))
+    for argv, fragment in cases:
+        code = main(argv)
+        err = capsys.readouterr().err
+        assert code == 2 and fragment in err and len(err.strip().splitlines()) == 1, (argv, err)
+    assert main(["critical-speed", "--set", "zzzz=1"]) == 2
+    assert "did you mean" not in capsys.readouterr().err  # nothing close: no guess
+
+
+def test_modes_shapes_are_the_eigenvectors_normalised(capsys):
+    # The printed shape of each mode against an independent eigen-decomposition of A (scipy): the
+    # displacement part, angles times a, divided by its largest component. 1e-8: eigenvectors of a
+    # non-symmetric 12x12 matrix agree to about cond * eps between the two solvers.
+    import scipy.linalg
+
+    from simulator.cli import main
+    from simulator.model.matrices import COORDINATES, state_space
+    from simulator.model.parameters import BogieParameters
+
+    assert main(["modes", "--shapes", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    p = BogieParameters()
+    lam, vec = scipy.linalg.eig(state_space(p, 200 / 3.6).A)
+    scale = np.array([1.0, p.a, 1.0, p.a, 1.0, p.a])
+    for m in d["modes"]:
+        k = int(np.argmin(np.abs(lam - complex(m["eigenvalue_real"], m["eigenvalue_imag"]))))
+        v = vec[:6, k] * scale
+        v = v / v[np.argmax(np.abs(v))]
+        got = np.array([m["shape"][c]["amplitude"] * np.exp(1j * np.radians(m["shape"][c]["phase_deg"]))
+                        for c in COORDINATES])
+        np.testing.assert_allclose(got, v, atol=1e-8)
+        assert max(s["amplitude"] for s in m["shape"].values()) == pytest.approx(1.0)
+    names = [m["name"] for m in d["modes"]]
+    assert sum(n.startswith("hunting:") for n in names) == 1
+    hunting = next(m for m in d["modes"] if m["name"].startswith("hunting:"))
+    # the hunting mode is the slowest-decaying oscillatory one: the one that crosses the axis at V_c
+    assert hunting["eigenvalue_real"] == max(m["eigenvalue_real"] for m in d["modes"] if m["frequency_hz"] > 0)
+
+
+def test_parameters_names_each_value_and_its_source(capsys):
+    from simulator.cli import main
+
+    assert main(["parameters", "y32-high-irregularity", "--set", "k_x=20e6", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)["parameters"]
+    assert d["k_x"] == {"value": 20e6, "unit": "N/m", "description": d["k_x"]["description"], "source": "--set"}
+    assert d["m_b"]["source"].startswith("Y32") and d["m_b"]["value"] == 3700.0
+    assert set(d) == {"m_b", "I_b", "m_0", "I_0", "k_x", "k_y", "c_x", "c_y", "e", "a", "b", "r", "gamma_e",
+                      "kappa", "Q"}
+
+
+def test_writes_say_what_they_wrote(capsys, tmp_path):
+    from simulator.cli import main
+
+    out = tmp_path / "r.h5"
+    assert main(["simulate", "smoke", "--out", str(out), "--quiet"]) == 0
+    assert f"wrote {out} (4 realisations, store histories)" in capsys.readouterr().out

@@ -166,3 +166,14 @@ def test_unstable_run_stops_at_the_step_and_writes_nan_after(capsys, tmp_path):
           "--duration", "20", "--quiet"])
     text = capsys.readouterr().out
     assert "stopped at the flange clearance: 4 of 4 realisations: 0 at" in text
+
+
+def test_validate_report_of_a_run_file_draws_both_plots(capsys, tmp_path):
+    # The README's worked example (bogie validate run.h5 --report validation/) raised a KeyError once
+    # the outputs had their full names: the r.m.s. plot looked the labels up by the old short names.
+    out = tmp_path / "run.h5"
+    assert main(["simulate", SMOKE, "--out", str(out), "--quiet"]) == 0
+    assert main(["validate", str(out), "--report", str(tmp_path / "validation")]) == 0
+    capsys.readouterr()
+    for name in ("psd.png", "rms.png"):
+        assert (tmp_path / "validation" / name).stat().st_size > 10_000

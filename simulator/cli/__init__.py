@@ -22,6 +22,7 @@ from simulator.errors import InputError, WriteError
 COMMANDS = {
     "critical-speed": "stability",
     "modes": "stability",
+    "parameters": "parameters",
     "predict": "predict",
     "track": "track",
     "simulate": "simulate",
@@ -36,13 +37,22 @@ COMMANDS = {
 
 
 class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:  # one line, exit 2
+    def error(self, message: str) -> None:  # one line, exit 2, with a suggestion for a misspelt command
+        import re
+
+        m = re.search(r"invalid choice: '([^']*)'", message)
+        if m and "COMMAND" in message:
+            from simulator.scenario import did_you_mean
+
+            message = f"unknown command {m.group(1)!r}{did_you_mean(m.group(1), COMMANDS)}; commands: " \
+                      f"{', '.join(COMMANDS)}"
         raise InputError(f"{self.prog}: {message}")
 
 
 EXAMPLES = {
     "critical-speed": "bogie critical-speed --set k_x=20e6",
-    "modes": "bogie modes --speed 200",
+    "modes": "bogie modes --speed 200 --shapes",
+    "parameters": "bogie parameters y32-high-irregularity --set k_x=20e6",
     "predict": "bogie predict --speed 200 --json",
     "track": "bogie track --level high --length 2000 --dx 0.05 --seed 3 --out track.csv --plot track.png",
     "simulate": "bogie simulate --speed 200 --realisations 50 --duration 60 --out run.h5",

@@ -27,6 +27,7 @@ def register(sub, name):
 
 def run(args) -> int:
     import time
+    from pathlib import Path
 
     from simulator.cli.common import scenario_from_args
     from simulator.errors import InputError
@@ -76,7 +77,7 @@ def run(args) -> int:
                "monte_carlo_points": n_mc, "realisations": args.realisations if args.monte_carlo else 0,
                "duration_s": args.duration if args.monte_carlo else 0.0,
                "wall_time_s": {"frequency_domain": t_freq, "monte_carlo": t_mc, "total": wall}}
-    lines = [f"{len(paths)} figures in {args.out}/ ({psd.name} ({psd.level}), PSD convention "
+    lines = [f"{len(paths)} figures in {str(Path(args.out))}/ ({psd.name} ({psd.level}), PSD convention "
              f"'{psd.convention}'" + (f"; Monte Carlo at {n_mc} points, {args.realisations} x "
                                       f"{args.duration:g} s" if args.monte_carlo else "") + ")"]
     lines += [f"  {p}" for p in paths]

@@ -126,9 +126,12 @@ def run(args) -> int:
 
     result, _ = run_with_progress(args, plan, output, on_open=on_open)
     payload = result.as_dict()
+    text = table(result)
     if args.out:
         payload["out"] = args.out
-    emit(args, payload, table(result))
+        text += f"\nwrote {args.out} ({result.completed} realisations, store {args.store}" + \
+            (", float32" if args.float32 else "") + ")"
+    emit(args, payload, text)
     return 0
 
 

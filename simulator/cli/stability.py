@@ -12,8 +12,11 @@ def register(sub, name):
         p.add_argument("--max-speed", type=float, default=900.0, metavar="KMH",
                        help="upper end of the searched speed range in km/h (default 900)")
     else:
-        p = sub.add_parser(name, help="eigenvalues at a speed: frequency, damping ratio, dominant coordinate")
+        p = sub.add_parser(name, help="eigenvalues at a speed: frequency, damping ratio, the mode named by its shape")
         common_options(p, track=False, out=False)
+        p.add_argument("--shapes", action="store_true",
+                       help="also print each mode's shape: amplitude and phase of every coordinate, angles "
+                            "times the half wheelbase a, normalised to the largest")
     return p
 
 
@@ -42,16 +45,31 @@ def run(args) -> int:
         emit(args, payload, table)
         return 0
     m = modes(s.vehicle, s.speed_m_s)
+    import numpy as np
+
+    from simulator.model.matrices import COORDINATES
+
     rows = [
         {"frequency_hz": float(f), "natural_frequency_hz": float(fn), "damping_ratio": float(z),
-         "eigenvalue_real": float(lam.real), "eigenvalue_imag": float(lam.imag), "dominant": d}
-        for f, fn, z, lam, d in zip(m.frequency_hz, m.natural_frequency_hz, m.damping_ratio,
-                                    m.eigenvalues, m.dominant)
+         "eigenvalue_real": float(lam.real), "eigenvalue_imag": float(lam.imag), "dominant": d, "name": n}
+        for f, fn, z, lam, d, n in zip(m.frequency_hz, m.natural_frequency_hz, m.damping_ratio,
+                                       m.eigenvalues, m.dominant, m.names)
     ]
+    if args.shapes:
+        for r, shape in zip(rows, m.shapes):
+            r["shape"] = {c: {"amplitude": float(abs(v)), "phase_deg": float(np.degrees(np.angle(v)))}
+                          for c, v in zip(COORDINATES, shape)}
     lines = [f"modes at {s['speed_km_h']:.6g} km/h ({m.speed:.4f} m/s), stable: {m.stable}",
-             f"{'freq [Hz]':>10} {'zeta [-]':>10} {'Re [1/s]':>11} {'dominant':>9}"]
-    lines += [f"{r['frequency_hz']:10.4f} {r['damping_ratio']:10.4f} {r['eigenvalue_real']:11.4f} "
-              f"{r['dominant']:>9}" for r in rows]
+             f"{'freq [Hz]':>10} {'zeta [-]':>10} {'Re [1/s]':>11} {'dominant':>9}  mode"]
+    for r in rows:
+        lines.append(f"{r['frequency_hz']:10.4f} {r['damping_ratio']:10.4f} {r['eigenvalue_real']:11.4f} "
+                     f"{r['dominant']:>9}  {r['name']}")
+        if args.shapes:
+            lines.append("           " + "  ".join(
+                f"{c} {v['amplitude']:.3f}/{v['phase_deg']:+.0f}" for c, v in r["shape"].items()))
+    if args.shapes:
+        lines.append("(shape: amplitude/phase in degrees per coordinate; yaw angles times a = "
+                     f"{s.vehicle.a:g} m; the largest component is 1/+0)")
     emit(args, {"speed_m_s": m.speed, "speed_km_h": s["speed_km_h"], "stable": m.stable, "modes": rows},
          "\n".join(lines))
     return 0

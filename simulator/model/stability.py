@@ -37,6 +37,9 @@ class Modes:
     shares : ndarray, shape (n_modes, 6)
         |shape|^2 per coordinate, normalised to sum to 1. Angles are scaled by
         the half wheelbase a so that they compare with lateral displacements.
+    shapes : ndarray of complex, shape (n_modes, 6)
+        The displacement part of each mode shape, angles scaled by a [m per m],
+        normalised so that its largest component is 1 (phase 0).
     """
 
     speed: float
@@ -46,6 +49,16 @@ class Modes:
     damping_ratio: np.ndarray
     dominant: tuple[str, ...]
     shares: np.ndarray
+    shapes: np.ndarray | None = None
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """Each mode named by its shape (:func:`mode_name`); the slowest-decaying oscillatory one is
+        the hunting mode (the one that crosses the axis at V_c)."""
+        osc = [i for i, f in enumerate(self.frequency_hz) if f > 0]
+        hunting = min(osc, key=lambda i: -self.eigenvalues[i].real) if osc else -1
+        return tuple(mode_name(self.shares[i], self.shapes[i] if self.shapes is not None else None,
+                               hunting=i == hunting) for i in range(len(self.eigenvalues)))
 
     @property
     def stable(self) -> bool:
@@ -76,6 +89,8 @@ def modes(p: BogieParameters, V: float) -> Modes:
     zeta = np.where(mag > 0, -lam.real / np.where(mag > 0, mag, 1.0), 1.0)
     order = np.argsort(zeta, kind="stable")
     lam, shares, zeta = lam[order], shares[order], zeta[order]
+    shapes = (vec * scale)[:, order].T
+    shapes = shapes / shapes[np.arange(len(shapes)), np.abs(shapes).argmax(axis=1)][:, None]
     return Modes(
         speed=float(V),
         eigenvalues=lam,
@@ -84,7 +99,29 @@ def modes(p: BogieParameters, V: float) -> Modes:
         damping_ratio=zeta,
         dominant=tuple(COORDINATES[i] for i in shares.argmax(axis=1)),
         shares=shares,
+        shapes=shapes,
     )
+
+
+def mode_name(shares: np.ndarray, shape: np.ndarray | None = None, *, hunting: bool = False) -> str:
+    """A mode named by its shape: the body that moves most (frame or wheelsets), lateral or yaw (or
+    both, each above a quarter), and for the wheelsets whether they move in phase (their lateral
+    displacements' phases within 90 degrees) or in anti-phase; "hunting: " for the hunting mode."""
+    frame, wheels = shares[0] + shares[1], shares[2:].sum()
+    if frame >= wheels:
+        lat, yaw = shares[0], shares[1]
+        body, phase = "frame", ""
+    else:
+        lat, yaw = shares[2] + shares[4], shares[3] + shares[5]
+        body = "wheelsets"
+        phase = ""
+        if shape is not None:
+            a, b = (shape[2], shape[4]) if lat >= yaw else (shape[3], shape[5])
+            if abs(a) > 1e-3 and abs(b) > 1e-3:
+                phase = ", in phase" if np.real(a * np.conj(b)) > 0 else ", in anti-phase"
+    total = lat + yaw
+    motion = "lateral and yaw" if min(lat, yaw) > 0.25 * total else ("lateral" if lat >= yaw else "yaw")
+    return ("hunting: " if hunting else "") + f"{body} {motion}{phase}"
 
 
 @dataclasses.dataclass(frozen=True)
