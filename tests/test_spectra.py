@@ -1,3 +1,5 @@
+import math
+
 import numpy as np
 import pytest
 from scipy.signal import get_window
@@ -119,3 +121,71 @@ def test_decimated_accumulator_equals_welch_of_the_decimated_record():
     se = np.sqrt(2.0 / nu) * np.sqrt((1 + 2 * 4 / 9) / band.sum())
     assert abs(ratio.mean() - 1) < 3 * se
     assert r[-1] > 0.99 * 2.0 / fs and ref(np.array([0.49 * fs / q]))[0] < 0.9 * 2.0 / fs  # the transition
+
+
+# Calibration of the level and bin criteria on an exactly Gaussian process (issue 17, item 2) --------------
+
+def _white_noise_checks(seeds, n_real=4, K=8, nperseg=256, fs=100.0, sigma=0.3):
+    """compare_psd of the ensemble-mean Welch PSD of Gaussian white noise against its true one-sided PSD
+    2 sigma^2 / fs, for each seed: the (log-ratio z, fraction outside) pairs."""
+    from simulator.signals import spectra
+
+    n = nperseg // 2 * (K + 1)
+    nu = n_real * spectra.hann_edof(spectra.n_segments(n, nperseg))
+    out = []
+    for seed in seeds:
+        x = np.random.default_rng(seed).normal(0.0, sigma, (n_real, n))
+        f, P = spectra.welch(x, fs, nperseg)
+        est = P.mean(axis=0)
+        ref = np.full_like(est, 2 * sigma**2 / fs)
+        # inside 1 Hz .. 0.45 fs: away from DC and Nyquist, whose bins are not chi-square(nu)
+        chk = spectra.compare_psd(f, est, ref, nu, (1.0, 0.45 * fs))
+        out.append((chk.log_ratio_z, chk.fraction_outside, chk.compared_bins, nu))
+    return np.array(out)
+
+
+def test_level_z_is_standard_normal_on_a_gaussian_process():
+    # 300 seeds of Gaussian white noise: the level z must have mean 0 and variance 1. Bounds from the
+    # statistics of 300 samples: the mean within 4 SE (4 / sqrt(300) = 0.23); the variance inside the
+    # chi-square(299) 99.9 % band (0.74-1.29); measured: mean -0.08, variance 0.92 (nu = 61, M = 113
+    # bins). Fails when the Hann bin correlation is dropped (the statistic's variance is then taken
+    # 1 + 2 (4/9 + 1/36) = 1.94 times too small: measured z variance 1.78) or the log bias
+    # psi(nu/2) - log(nu/2) is left out (measured mean -0.77, 13 SE).
+    from scipy.stats import chi2
+
+    r = _white_noise_checks(range(300))
+    z = r[:, 0]
+    S = z.size
+    assert abs(z.mean()) < 4 / math.sqrt(S), z.mean()
+    lo, hi = chi2.ppf(0.0005, S - 1) / (S - 1), chi2.ppf(0.9995, S - 1) / (S - 1)
+    assert lo < z.var(ddof=1) < hi, z.var(ddof=1)
+
+
+def test_level_z_fails_without_its_corrections(monkeypatch):
+    # The calibration above must be able to fail: the same seeds with either correction removed.
+    from scipy.special import digamma, polygamma
+    from scipy.stats import chi2
+
+    from simulator.signals import spectra
+
+    monkeypatch.setattr(spectra, "HANN_BIN_CORRELATION", (0.0, 0.0))
+    z = _white_noise_checks(range(300))[:, 0]
+    assert z.var(ddof=1) > chi2.ppf(0.9995, 299) / 299  # the variance test rejects it
+    monkeypatch.undo()
+    r = _white_noise_checks(range(300))
+    z, M, nu = r[:, 0], r[0, 2], r[0, 3]
+    bias = digamma(nu / 2) - math.log(nu / 2)
+    sd = math.sqrt(polygamma(1, nu / 2) * (1 + 2 * sum(spectra.HANN_BIN_CORRELATION)) / M)
+    z_no_bias = z + bias / sd  # the statistic without the bias correction
+    assert abs(z_no_bias.mean()) > 4 / math.sqrt(z.size)
+
+
+def test_bin_fraction_matches_the_stated_rate_on_a_gaussian_process():
+    # 99 % chi-square band: 1 % of the bins outside on average. Over 300 seeds x M bins the mean fraction
+    # has SE sqrt(p (1 - p) / (S M)) inflated by the bin correlation (1 + 2 sum rho = 1.94, a
+    # variance factor): within 4 such SE of 0.01. The chi-square(nu) law of a Welch bin is itself an
+    # approximation (Welch's edof), which this bound also checks.
+    r = _white_noise_checks(range(300))
+    frac, M = r[:, 1], r[0, 2]
+    se = math.sqrt(0.01 * 0.99 * 1.94 / (frac.size * M))
+    assert abs(frac.mean() - 0.01) < 4 * se, (frac.mean(), se)
