@@ -118,6 +118,11 @@ def test_histories_match_statistics_and_no_feedthrough():
     np.testing.assert_allclose((acc**2).mean(axis=-1), r.mean_square, rtol=1e-12)
     states = rec.history("states")
     assert states.shape[1] == 12 and states.shape[2] == acc.shape[2]
+    # No feedthrough: the frame is not touched by the track, so D = 0 for its accelerations and each
+    # recorded output is C x of the recorded state (to rounding: 1e-12 of the largest output).
+    ss = _plan(realisations=4, duration=2.0).state_space
+    assert np.all(ss.D == 0.0)
+    np.testing.assert_allclose(np.einsum("ij,rjk->rik", ss.C, states), acc, rtol=0, atol=1e-12 * np.abs(acc).max())
 
 
 def test_start_is_the_periodic_steady_state():

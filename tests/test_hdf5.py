@@ -537,7 +537,11 @@ def test_parse_selections():
     assert parse_time_window(":", 1e-3, 100) == (0, 100)
     assert parse_time_window("0.05:", 1e-3, 100) == (50, 100)
     assert parse_time_window(":1e9", 1e-3, 100) == (0, 100)
-    assert math.isclose(1e-3 * 11, 0.011)
+    # A START typed as the time of sample k that divides to just above k (0.30000000000000004 / 0.1 =
+    # 3.0000000000000004) or just below it (0.003951 / 0.001317 = 2.9999999999999996) still selects k:
+    # the 1e-9 guard of the ceiling; without it the first would start at sample 4.
+    assert parse_time_window("0.30000000000000004:", 0.1, 10) == (3, 10)
+    assert parse_time_window("0.003951:", 0.001317, 10) == (3, 10)
 
 
 # --------------------------------------------------------------------------- format version 1

@@ -105,7 +105,13 @@ def test_1_force_cannot_take_over_a_running_run(tmp_path):
     first.send_signal(signal.SIGCONT)
     _, err1 = first.communicate(timeout=300)
     assert first.returncode == 0, err1
-    assert main(["validate", str(out), "--quiet"]) in (0, 1)  # readable, complete; statistics consistent
+    import contextlib
+    import io
+
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        main(["validate", str(out)])  # readable and complete; its statistics are its histories'
+    assert "the stored statistics agree" in buf.getvalue() and "INTEGRITY" not in buf.getvalue()
     with h5py.File(out) as f:
         assert f.attrs["complete"] and f.attrs["completed_realisations"] == 1280
 

@@ -68,7 +68,9 @@ def test_simulate_out_validate_export(capsys, tmp_path):
                                    sim["rms_acceleration_m_s2"]["rear"]["simulated"], rtol=1e-12)
     code, text, _ = run(capsys, "validate", str(out), "--json")
     d = json.loads(text)
-    assert code in (0, 1) and (code == 0) == d["passed"]
+    # The smoke run (seed 7) is a fixed draw: it passes every criterion (each with a false-alarm rate of
+    # 0.27 % or less), and its stored statistics agree with its histories; a wrong model fails here.
+    assert code == 0 and d["passed"] and d["integrity_problems"] == []
     assert {"centre", "front", "rear"} == set(d["rms_acceleration_m_s2"])
     csv = tmp_path / "rear.csv"
     assert run(capsys, "export", str(out), "--channels", "rear", "--out", str(csv), "--quiet")[0] == 0

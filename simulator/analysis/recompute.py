@@ -18,9 +18,12 @@ import numpy as np
 from simulator.errors import InputError
 
 #: Relative agreement asked of a recomputed statistic: the histories' own rounding (float32:
-#: 2^-24 = 6e-8 per sample, float64: 1.1e-16) summed over a record, with room for the sum order:
-#: 1e-5 for float32 histories, 1e-9 for float64.
-REL_TOLERANCE = {"float32": 1e-5, "float64": 1e-9}
+#: 2^-24 = 6e-8 per sample, float64: 1.1e-16) averaged over a record, with room for the sum order:
+#: 1e-6 for float32 histories (measured up to 1.0e-8 on 1280 x 3 s), 1e-9 for float64. Mean squares
+#: are compared value by value; a PSD bin against the largest bin of its channel, because the
+#: histories' rounding is white and dominates the bins where the signal has next to no power
+#: (measured 3.9e-5 value by value in such a bin, 6e-11 against the channel's largest).
+REL_TOLERANCE = {"float32": 1e-6, "float64": 1e-9}
 #: Rows of one recomputation block and steps of one chunk read from the file.
 BLOCK_ROWS, CHUNK_STEPS = 64, 16384
 
@@ -83,7 +86,8 @@ def compare_statistics(stored: dict, recomputed: dict, dtype: str) -> list[str]:
             problems.append(f"statistics/{key.replace('welch_', 'welch/')} has shape {a.shape}, the histories "
                             f"give {b.shape}")
             continue
-        scale = np.maximum(np.abs(b), np.finfo(float).tiny)
+        scale = np.abs(b) if key != "welch_psd" else np.abs(b).max(axis=-1, keepdims=True)
+        scale = np.maximum(scale, np.finfo(float).tiny)
         worst = float(np.nanmax(np.abs(a - b) / scale)) if a.size else 0.0
         if not worst <= rel:
             problems.append(f"statistics/{key.replace('welch_', 'welch/')} differs from its recomputation from "
