@@ -174,3 +174,19 @@ def test_writes_say_what_they_wrote(capsys, tmp_path):
     out = tmp_path / "r.h5"
     assert main(["simulate", "smoke", "--out", str(out), "--quiet"]) == 0
     assert f"wrote {out} (4 realisations, store histories)" in capsys.readouterr().out
+
+
+def test_sweep_table_orders_outputs_as_predict_does(capsys):
+    # One output order everywhere (centre, front, rear, as predict and simulate) and one header style.
+    from simulator.cli import main
+
+    assert main(["sweep", "smoke-sweep"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    header = lines[1].split()
+    assert header[header.index("stable") + 1:header.index("stable") + 4] == ["centre", "front", "rear"]
+    assert "speed [km/h]" in lines[1] and "speed_km_h [km/h]" not in lines[1]
+    # the last row is the Y32 at 200 km/h: its values in predict's order
+    assert main(["predict", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)["rms_acceleration_m_s2"]
+    row = lines[-2].split()
+    assert [float(v) for v in row[4:7]] == pytest.approx([d["centre"], d["front"], d["rear"]], abs=5e-6)

@@ -89,7 +89,8 @@ def table(result, monte_carlo: bool, scenario) -> str:
 
     names = [a.name for a in result.axes]
     units = [a.unit for a in result.axes]
-    w = [max(12, len(f"{n} [{u}]")) for n, u in zip(names, units)]
+    shown = ["speed" if n == "speed_km_h" else n for n in names]  # its unit is in the brackets
+    w = [max(12, len(f"{n} [{u}]")) for n, u in zip(shown, units)]
     head = [f"sweep of {int(np.prod(result.shape))} points over {' x '.join(names)} "
             f"({', '.join(str(n) for n in result.shape)}), {scenario['track.psd']} ({scenario.psd_level}), "
             f"PSD convention '{result.convention}', band {scenario['simulation.band_hz'][0]:g}-"
@@ -98,15 +99,16 @@ def table(result, monte_carlo: bool, scenario) -> str:
         head.append(f"Monte Carlo: {scenario['simulation.realisations']} realisations x "
                     f"{scenario['simulation.duration_s']:g} s per point, seed {scenario['simulation.seed']}, "
                     "common random numbers")
-    cols = " ".join(f"{n + ' [' + u + ']':>{k}}" for n, u, k in zip(names, units, w))
+    cols = " ".join(f"{n + ' [' + u + ']':>{k}}" for n, u, k in zip(shown, units, w))
     linear = scenario.contact.is_linear
     lin = "" if linear else "lin "  # a nonlinear contact: the frequency-domain columns are the linear model's
-    cols += (f" {lin + 'V_c km/h':>13} {lin + 'stable':>10} {lin + 'rear':>9} {lin + 'front':>9}"
-             f" {lin + 'centre':>10}") if not linear else \
-        f" {'V_c km/h':>9} {'stable':>6} {'rear':>9} {'front':>9} {'centre':>9}"
+    # one output order everywhere: centre, front, rear (as predict and simulate)
+    cols += (f" {lin + 'V_c km/h':>13} {lin + 'stable':>10} {lin + 'centre':>10} {lin + 'front':>9}"
+             f" {lin + 'rear':>9}") if not linear else \
+        f" {'V_c km/h':>9} {'stable':>6} {'centre':>9} {'front':>9} {'rear':>9}"
     hunting = monte_carlo and result.mc_hunting_fraction is not None
     if monte_carlo:
-        cols += f" {'MC rear':>17} {'MC front':>17} {'MC centre':>17}"
+        cols += f" {'MC centre':>17} {'MC front':>17} {'MC rear':>17}"
     if hunting:
         cols += f" {'hunting [95 % interval]':>24}"
     head.append(cols)
@@ -120,23 +122,23 @@ def table(result, monte_carlo: bool, scenario) -> str:
         row = " ".join(f"{_fmt(v):>{k}}" for v, k in zip(point.values(), w))
         if linear:
             row += f" {flat_vc[i] * 3.6:9.2f} {'yes' if flat_st[i] else 'NO':>6}"
-            row += "".join(f" {flat_pr[i, j]:9.5f}" for j in (2, 1, 0))
+            row += "".join(f" {flat_pr[i, j]:9.5f}" for j in (0, 1, 2))
         else:
             row += f" {flat_vc[i] * 3.6:13.2f} {'yes' if flat_st[i] else 'NO':>10}"
-            row += "".join(f" {flat_pr[i, j]:{k}.5f}" for j, k in ((2, 9), (1, 9), (0, 10)))
+            row += "".join(f" {flat_pr[i, j]:{k}.5f}" for j, k in ((0, 10), (1, 9), (2, 9)))
         if monte_carlo:
-            row += "".join(f" {mc[i, j]:8.5f}+-{se[i, j]:7.5f}" for j in (2, 1, 0))
+            row += "".join(f" {mc[i, j]:8.5f}+-{se[i, j]:7.5f}" for j in (0, 1, 2))
         if hunting:
             fr, ci = result.mc_hunting_fraction.ravel()[i], result.mc_hunting_ci95.reshape(-1, 2)[i]
             row += f" {100 * fr:6.1f} % [{100 * ci[0]:5.1f}, {100 * ci[1]:5.1f}]"
         lines.append(row)
     mc_note = "; MC = ensemble r.m.s. +- standard error" if monte_carlo else ""
     if linear:
-        lines.append("(r.m.s. lateral acceleration in m/s^2 above the rear wheelset, above the front one, at the "
-                     f"frame centre; predicted = eq. (18){mc_note}; unstable points: NaN)")
+        lines.append("(r.m.s. lateral acceleration in m/s^2 at the frame centre, above the front wheelset, above "
+                     f"the rear one; predicted = eq. (18){mc_note}; unstable points: NaN)")
     else:
-        lines.append("(r.m.s. lateral acceleration in m/s^2 above the rear wheelset, above the front one, at the "
-                     "frame centre; lin = the linear model (its critical speed, its stability, eq. (18)), a "
+        lines.append("(r.m.s. lateral acceleration in m/s^2 at the frame centre, above the front wheelset, above "
+                     "the rear one; lin = the linear model (its critical speed, its stability, eq. (18)), a "
                      f"reference only, not a prediction of the nonlinear contact{mc_note}"
                      + ("; hunting = realisations that hunted, docs/model.md" if hunting else
                         "; only --monte-carlo runs the nonlinear contact") + ")")
