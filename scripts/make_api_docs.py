@@ -16,11 +16,13 @@ MODULES = [
     "simulator.model.stability", "simulator.model.frequency_response", "simulator.track.psd",
     "simulator.track.quality", "simulator.track.synthesis", "simulator.track.inputs", "simulator.track.measured", "simulator.signals.spectra",
     "simulator.signals.decimation", "simulator.engine.methods", "simulator.engine.integrators",
-    "simulator.engine.modal", "simulator.engine.models", "simulator.engine.plan", "simulator.engine.ensemble",
+    "simulator.engine.modal", "simulator.engine.models", "simulator.engine.plan", "simulator.engine.resources",
+    "simulator.engine.ensemble", "simulator.interrupts",
     "simulator.io.files", "simulator.io.h5", "simulator.io.runs", "simulator.io.sweeps", "simulator.io.exports",
     "simulator.io.curves", "simulator.io.measured", "simulator.io.tabular",
     "simulator.io.psd_table", "simulator.scenario",
-    "simulator.analysis.validation", "simulator.analysis.sweep", "simulator.analysis.figures",
+    "simulator.analysis.validation", "simulator.analysis.recompute", "simulator.analysis.sweep",
+    "simulator.analysis.figures",
     "simulator.workflows.runs", "simulator.workflows.distributed", "simulator.plotting",
 ]
 
@@ -29,6 +31,33 @@ def first_paragraph(doc: str | None) -> str:
     if not doc:
         return "(undocumented)"
     return inspect.cleandoc(doc).split("\n\n")[0].replace("\n", " ")
+
+
+class _Short:
+    """A default value shown in a few characters (an array's shape, not its numbers)."""
+
+    def __init__(self, text: str):
+        self.text = text
+
+    def __repr__(self) -> str:
+        return self.text
+
+
+def short_signature(obj) -> str:
+    """``inspect.signature`` with long defaults abbreviated: an array as its shape, anything else over
+    40 characters cut to 30 and an ellipsis."""
+    sig = inspect.signature(obj)
+    params = []
+    for prm in sig.parameters.values():
+        d = prm.default
+        if d is not inspect.Parameter.empty:
+            shape = getattr(d, "shape", None)
+            if shape is not None and getattr(d, "size", 0) > 4:
+                prm = prm.replace(default=_Short(f"<array of shape {tuple(shape)}>"))
+            elif len(repr(d)) > 40:
+                prm = prm.replace(default=_Short(repr(d)[:30] + "..."))
+        params.append(prm)
+    return str(sig.replace(parameters=params))
 
 
 def render() -> str:
@@ -47,7 +76,7 @@ def render() -> str:
                 continue
             if inspect.isclass(obj) or inspect.isfunction(obj):
                 try:
-                    sig = str(inspect.signature(obj))
+                    sig = short_signature(obj)
                 except (TypeError, ValueError):
                     sig = "(...)"
                 kind = "class" if inspect.isclass(obj) else "def"
