@@ -38,9 +38,15 @@ def plot_track_psd(path, eta: np.ndarray, dx: float, psd, wavelength_band=None, 
         lam_min, lam_max = wavelength_band
         target = np.where((nu_spatial >= 1 / lam_max) & (nu_spatial <= 1 / lam_min), target, np.nan)
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    ax.loglog(nu_spatial[1:], P[1:], lw=0.8, label=f"Welch estimate ({eta.shape[0]} profile(s))")
-    ax.loglog(nu_spatial[1:], target[1:], "k", lw=1.2, label="target PSD")
-    ax.fill_between(nu_spatial[1:], lo * target[1:], hi * target[1:], color="0.8", label="99 % chi-square band")
+    ax.fill_between(nu_spatial[1:], lo * target[1:], hi * target[1:], color="0.75", label="99 % chi-square band")
+    ax.loglog(nu_spatial[1:], target[1:], "k", lw=1.0, label="target PSD")
+    ax.loglog(nu_spatial[1:], P[1:], "--", color="C0", lw=1.2, zorder=3,
+              label=f"Welch estimate ({eta.shape[0]} profile(s))")
+    # The useful range: down to 1e-3 of the target's smallest value in the band (the estimate's leakage
+    # floor outside the band, down to 1e-27, would squash it).
+    finite = target[1:][np.isfinite(target[1:]) & (target[1:] > 0)]
+    if finite.size:
+        ax.set_ylim(1e-3 * finite.min(), 10 * max(finite.max(), np.nanmax(P[1:])))
     ax.set_xlabel("spatial frequency [cycle/m]")
     ax.set_ylabel("one-sided PSD [m$^2$/(cycle/m)]")
     ax.set_title(f"{psd.name} ({psd.level}), convention '{psd.convention}'")
@@ -71,9 +77,11 @@ def plot_validation(directory, report) -> list[Path]:
     fig, axes = plt.subplots(len(names), 1, figsize=(8, 2.6 * len(names)), sharex=True)
     for ax, i, name in zip(axes, range(len(names)), names):
         ref = report.reference[i][sel]
-        ax.fill_between(f[sel], lo * ref, hi * ref, color="0.8", label="99 % chi-square band")
-        ax.semilogy(f[sel], report.estimate[i][sel], lw=0.8, label="ensemble Welch estimate")
-        ax.semilogy(f[sel], ref, "k", lw=1.0, label="frequency domain (window-smoothed)")
+        # band, then the reference, then the estimate on top, dashed: readable in greyscale too
+        ax.fill_between(f[sel], lo * ref, hi * ref, color="0.75", label="99 % chi-square band")
+        ax.semilogy(f[sel], ref, "k", lw=0.8, label="frequency domain (window-smoothed)")
+        ax.semilogy(f[sel], report.estimate[i][sel], "--", color="C0", lw=1.2, zorder=3,
+                    label="ensemble Welch estimate")
         unit = "(m/s$^2$)$^2$/Hz" if i < 3 else "m$^2$/Hz"
         ax.set_ylabel(f"{_label(name)}\n[{unit}]")
         ax.grid(True, which="both", alpha=0.3)
