@@ -34,24 +34,34 @@ def _handler(signum, frame):
         raise KeyboardInterrupt
 
 
+def _main_thread() -> bool:
+    import threading
+
+    return threading.current_thread() is threading.main_thread()
+
+
 def install() -> None:
-    """Route SIGINT and SIGTERM to the handler (also where the shell started us with SIGINT ignored)."""
+    """Route SIGINT and SIGTERM to the handler (also where the shell started us with SIGINT ignored).
+    A no-op off the main thread (signals are the main thread's)."""
+    if not _main_thread():
+        return
     _received.clear()
     for sig in (signal.SIGINT, signal.SIGTERM):
-        try:
-            _installed.setdefault(sig, signal.signal(sig, _handler))
-        except ValueError:  # not the main thread (a worker): leave the signals alone
-            return
+        _installed.setdefault(sig, signal.signal(sig, _handler))
 
 
 def uninstall() -> None:
-    """Restore the handlers :func:`install` replaced."""
+    """Restore the handlers :func:`install` replaced and forget any signal received (a later call in
+    the same process starts clean). A no-op off the main thread."""
+    if not _main_thread():
+        return
     for sig, old in list(_installed.items()):
         try:
             signal.signal(sig, old)
         except (ValueError, TypeError):
             pass
         del _installed[sig]
+    _received.clear()
 
 
 def installed() -> bool:
@@ -82,7 +92,7 @@ def critical():
         yield
     finally:
         _depth["critical"] -= 1
-    if _received and _depth["critical"] == 0 and _depth["polling"] == 0:
+    if _received and _installed and _depth["critical"] == 0 and _depth["polling"] == 0:
         raise KeyboardInterrupt
 
 

@@ -514,9 +514,10 @@ def shipped_scenarios() -> dict[str, Path]:
 def resolve_scenario_path(path: str | Path) -> Path:
     """A scenario file: ``path`` itself when it exists, else the shipped scenario of that name
     (``smoke``, ``smoke.toml``); one line listing the shipped names when neither exists."""
+    text = str(path)
     path = Path(path)
-    if path.exists() or path.is_symlink() or len(path.parts) > 1:
-        return path
+    if path.exists() or path.is_symlink() or len(path.parts) > 1 or "/" in text or "\\" in text:
+        return path  # a path ("./smoke" too) is a path: only a bare name is looked up
     shipped = shipped_scenarios()
     name = path.name[:-5] if path.name.endswith(".toml") else path.name
     if name in shipped:

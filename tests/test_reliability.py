@@ -607,3 +607,51 @@ def test_10_unreachable_scheduler_leaves_nothing(capsys, tmp_path, monkeypatch):
                        "tcp://127.0.0.1:1", "--out", out)
     one_line_error(code, err, "cannot reach")
     assert not list(tmp_path.iterdir())
+
+
+# Found in review ------------------------------------------------------------------------------------------
+
+def test_validate_reads_older_files_and_exports_as_they_were_written(capsys, tmp_path, small_run):
+    # A format-1 file (its own Welch settings) is recomputed with them; an export (a selection whose
+    # scenario describes the source run) is validated as stored, not refused as "edited".
+    code, out, err = cli(capsys, "validate", ROOT / "tests" / "data" / "run_v1.h5")
+    assert code == 0 and "the stored statistics agree" in out, err
+    ex = tmp_path / "ex.h5"
+    assert main(["export", str(small_run), "--realisations", "0:2", "--time", "1:3", "--decimate", "2",
+                 "--out", str(ex)]) == 0
+    capsys.readouterr()
+    code, out, err = cli(capsys, "validate", ex)
+    assert code == 0 and "an export" in out, err
+
+
+def test_signal_state_does_not_outlive_the_command():
+    import threading
+
+    from simulator import interrupts
+
+    interrupts.install()
+    try:
+        with interrupts.polling():  # a run polling: the signal is recorded, not raised
+            os.kill(os.getpid(), signal.SIGTERM)
+        assert interrupts.requested()
+    finally:
+        interrupts.uninstall()
+    assert not interrupts.requested()  # a later call in the same process starts clean
+    with interrupts.critical():
+        pass  # nothing installed, nothing pending: no KeyboardInterrupt
+    before = signal.getsignal(signal.SIGINT)
+    t = threading.Thread(target=lambda: (interrupts.install(), interrupts.uninstall()))
+    t.start()
+    t.join()
+    assert signal.getsignal(signal.SIGINT) is before  # a worker thread touches nothing
+
+
+def test_2_a_refused_distributed_run_leaves_no_parts_directory(tmp_path):
+    from simulator.errors import InputError
+    from simulator.scenario import load_scenario
+    from simulator.workflows import distributed
+
+    (tmp_path / "r.h5").write_text("x")  # exists, no --force: the writer refuses
+    with pytest.raises(InputError, match="exists"):
+        distributed.distributed_run_file(load_scenario(SMOKE), executor=None, out=str(tmp_path / "r.h5"))
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["r.h5"]

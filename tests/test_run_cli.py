@@ -164,6 +164,8 @@ def test_unstable_run_stops_at_the_step_and_writes_nan_after(capsys, tmp_path):
             rel = np.maximum(np.abs(f["state/y_1"][r, :k + 1] - f["input/eta_front"][r, :k + 1]),
                              np.abs(f["state/y_2"][r, :k + 1] - f["input/eta_rear"][r, :k + 1]))
             assert np.all(rel[:k] <= 7.5e-3)
+        # the Welch sums stay finite: a stopped realisation adds zeros there, not NaN
+        assert np.all(np.isfinite(f["statistics/welch/psd"][()]))
     main(["simulate", "--speed", "270", "--allow-unstable", "--warm-up", "0.5", "--realisations", "4",
           "--duration", "20", "--quiet"])
     text = capsys.readouterr().out

@@ -37,8 +37,11 @@ def has_histories(run, plan) -> bool:
         return False
 
 
-def statistics_from_histories(run, plan) -> dict:
+def statistics_from_histories(run, plan, stored: dict | None = None) -> dict:
     """The statistics of :attr:`simulator.io.runs.Run.statistics` that validation reads, recomputed.
+
+    The Welch segment length and decimation are the file's own (``stored``, its statistics) where
+    it states them (files of earlier versions used other settings), else the plan's.
 
     Returns ``mean_square`` (N, n_y), ``welch_frequency``, ``welch_psd`` (n_y + 2, n_f),
     ``welch_band_mean_square`` (N, n_y + 2), ``welch_nperseg``, ``welch_segments``,
@@ -52,6 +55,11 @@ def statistics_from_histories(run, plan) -> dict:
         raise InputError(f"{run.path}: {n_t} stored steps, but its scenario plans {plan.n_record}")
     names = list(plan.output_names)
     acc = WelchAccumulator.for_plan(plan)
+    stored = stored or {}
+    if "welch_nperseg" in stored:
+        acc = WelchAccumulator(1.0 / plan.dt, int(stored["welch_nperseg"]), plan.effective_band_hz,
+                               channels=acc.channels, units=acc.units,
+                               decimation=int(stored.get("welch_decimation", 1)))
     ms = np.empty((n_r, len(names)))
     for r0 in range(0, n_r, BLOCK_ROWS):
         r1 = min(n_r, r0 + BLOCK_ROWS)

@@ -137,7 +137,7 @@ def run(args) -> int:
 
 def _check_disk(args, plan, s) -> None:
     """Refuse a run file larger than the free space where it goes, before the file exists."""
-    if not args.out:
+    if not args.out or args.resume:  # a resume needs only what is left: the writer's block guard sees to it
         return
     from simulator.engine.resources import check_disk
     from simulator.io.runs import RunWriter

@@ -69,8 +69,9 @@ def run(args) -> int:
     n_float = args.length / args.dx + 1
     from simulator.engine.resources import check_memory, run_memory_bytes
 
-    # the profiles, their spectra and the written copy: about 4 arrays of realisations x samples
-    check_memory(run_memory_bytes(0, 0, 4 * args.realisations, n_float), f"{args.realisations} profiles of "
+    # the profiles and their spectra: 2 x 24 bytes per sample and profile (measured: 20 profiles of 1e6
+    # samples peak at 0.26 GB spectral, 0.50 GB filter; this estimates 1.2 GB)
+    check_memory(run_memory_bytes(0, 0, 2 * args.realisations, n_float), f"{args.realisations} profiles of "
                  f"{n_float:.4g} samples", allow_large=args.allow_large)
     n = int(math.floor(args.length / args.dx + 1e-9)) + 1
     x = args.dx * np.arange(n)

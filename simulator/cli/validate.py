@@ -53,11 +53,18 @@ def file_validation(path):
         scenario = parse_scenario(runf.scenario_text, f"{path} (scenario)", opens_files=False)
         _linear_only(scenario)
         plan = plan_from_scenario(scenario)
-        _check_against_scenario(path, runf, plan)
+        export = "export_of" in runf.metadata  # a selection of a run: its scenario describes the source
+        if not export:
+            _check_against_scenario(path, runf, plan)
         stored = runf.statistics
         problems: list[str] = []
-        if has_histories(runf, plan):
-            stats = statistics_from_histories(runf, plan)
+        stats, why = None, ""
+        if has_histories(runf, plan) and not export:
+            try:
+                stats = statistics_from_histories(runf, plan, stored)
+            except InputError as exc:
+                why = f" (its histories could not be re-estimated: {exc})"
+        if stats is not None:
             if "mean_square" in stored:
                 problems = compare_statistics(stored, stats, str(runf.metadata.get("history_dtype", "float64")))
             source = "recomputed from the stored histories" + (" (no statistics group)" if "mean_square" not in stored
@@ -67,7 +74,8 @@ def file_validation(path):
             stats = stored
             if "welch_psd" not in stats:
                 raise InputError(f"{path}: the run file holds neither histories nor Welch statistics to validate")
-            source = "as stored (the file holds no histories to recompute them from)"
+            source = "as stored " + (why or ("(an export: the source run's statistics)" if export else
+                                            "(the file holds no histories to recompute them from)"))
         report = validate(plan, stats["mean_square"], stats["welch_frequency"], stats["welch_psd"],
                           int(stats["welch_nperseg"]), int(stats["welch_segments"]),
                           decimation=int(stats.get("welch_decimation", 1)))

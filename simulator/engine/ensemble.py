@@ -138,8 +138,8 @@ class Chunk:
         return self._states
 
 
-def _stopped_chunk(realisations, j, m, y_out, rows, s, n_a, n_r, states, stop_step) -> "Chunk":
-    """A growth run's chunk with explicit arrays, NaN from each stopped realisation's stop step on."""
+def _stopped_chunk(realisations, j, m, y_out, rows, s, n_a, n_r, states, stop_step, fill=np.nan) -> "Chunk":
+    """A growth run's chunk with explicit arrays, ``fill`` from each stopped realisation's stop step on."""
     outputs = np.ascontiguousarray(y_out[:m, :, :n_r].transpose(2, 1, 0)) if y_out is not None else None
     front = np.ascontiguousarray(rows[n_a:n_a + s * m:s, :n_r].T)
     rear = np.ascontiguousarray(rows[0:s * m:s, :n_r].T)
@@ -148,9 +148,9 @@ def _stopped_chunk(realisations, j, m, y_out, rows, s, n_a, n_r, states, stop_st
         k0 = max(0, int(stop_step[lane]) - j)
         for a in (outputs, st):
             if a is not None:
-                a[lane, :, k0:] = np.nan
-        front[lane, k0:] = np.nan
-        rear[lane, k0:] = np.nan
+                a[lane, :, k0:] = fill
+        front[lane, k0:] = fill
+        rear[lane, k0:] = fill
     return Chunk(realisations, j, outputs, front, rear, st)
 
 
@@ -670,10 +670,15 @@ def run_ensemble(
             if engine_consumers and growth and not alive.all():
                 # Every history of a stopped realisation ends at the step that left the bound: NaN from
                 # there on, inputs, outputs and states together (docs/file-format.md).
-                chunk = _stopped_chunk(range(r0, r1), j, m, y_out if want_hist else None, rows, s, n_a, n_r,
-                                       st if want_states_consumer else None, stop_step)
+                args = (range(r0, r1), j, m, y_out if want_hist else None, rows, s, n_a, n_r,
+                        st if want_states_consumer else None, stop_step)
+                chunk, zeros = _stopped_chunk(*args), None
                 for c in engine_consumers:
-                    c.accept(chunk)
+                    if getattr(c, "name", None) == "welch":  # a stopped realisation adds zeros to the sums
+                        zeros = zeros or _stopped_chunk(*args, fill=0.0)
+                        c.accept(zeros)
+                    else:
+                        c.accept(chunk)
             elif engine_consumers:
                 # the kernels' buffers, handed over as they are: each consumer takes the layout it needs
                 chunk = Chunk(range(r0, r1), j, kernel=KernelView(

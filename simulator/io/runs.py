@@ -381,6 +381,7 @@ class RunWriter:
         self.completed = 0
         self._checked_to = 0
         self._broken = False
+        self._compressed = compression is not None
         self._f = None
         with interrupts.critical():  # a signal waits until the layout is whole (or removed)
             self.file = PartialFile(path, force=force, resume=resume, what="run")
@@ -496,8 +497,8 @@ class RunWriter:
     def _block_bytes(self, rows: int) -> float:
         """Upper estimate of what one block of ``rows`` realisations adds to the file: every history
         dataset's chunks (whole chunks, uncompressed)."""
-        if not self.wants_histories:
-            return 0.0
+        if not self.wants_histories or self._compressed:
+            return 0.0  # compressed: its size is not known beforehand; the margin and the write checks remain
         per_sample = 4 if self.float32 else 8
         channels = len(channel_paths(self.store, self.plan.outputs))
         n_t = -(-int(self.plan.n_record) // TIME_CHUNK) * TIME_CHUNK

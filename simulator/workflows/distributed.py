@@ -527,7 +527,11 @@ def distributed_run_file(scenario, executor, out, *, plan=None, store: str = "hi
         return result
     parts_dir = out.with_name(out.name + ".parts").absolute()
     claim_parts_dir(parts_dir)  # before the run file exists: a refusal writes nothing
-    writer = RunWriter(out, plan, store=store, float32=float32, compression=compression, force=force)
+    try:
+        writer = RunWriter(out, plan, store=store, float32=float32, compression=compression, force=force)
+    except BaseException:
+        shutil.rmtree(parts_dir, ignore_errors=True)  # ours, just made
+        raise
     acc = WelchAccumulator.for_plan(plan)
 
     def on_block(realisations, mean_square, checkpoints):
