@@ -611,3 +611,38 @@ def test_validity_maxima_in_the_kernels_equal_those_of_the_states(kernel):
     c = np.maximum(np.abs(st[:, 8] / V - st[:, 3]), np.abs(st[:, 10] / V - st[:, 5])).max(axis=0)
     np.testing.assert_array_equal(vm[0], y)
     np.testing.assert_allclose(vm[1], c, rtol=0, atol=1e-15 * c.max())
+
+
+def test_the_step_search_in_the_eigenbasis_finds_the_same_step():
+    # default_dt evaluates the schemes' PSD error in A's eigenbasis (no matrix exponential per step);
+    # it must agree with the direct discrete response to rounding: the two differ by about 1e-12 in
+    # the error (a ratio of PSDs), so 1e-10 absolute; a comparison with the tolerance 1e-3 could flip
+    # only within that of it. And it must give the same step to the last bit, for random parameter
+    # sets and both methods.
+    import numpy as np
+
+    from simulator.engine import integrators as I
+    from simulator.model.matrices import state_space
+    from simulator.model.parameters import BogieParameters
+
+    rng = np.random.default_rng(5)
+    for _ in range(6):
+        p = BogieParameters(k_x=rng.uniform(5e6, 8e7), k_y=rng.uniform(3e6, 1.2e7), c_y=rng.uniform(0, 3e4),
+                            gamma_e=rng.uniform(0.05, 0.3), a=rng.uniform(1.0, 1.5), b=rng.uniform(0.9, 1.1))
+        V = rng.uniform(30, 60)
+        ss = state_space(p, V)
+        f = I._error_grid(ss, 20.0)
+        H2 = np.abs(I.continuous_response(ss, f, p.a)) ** 2
+        for method in ("exact", "rk4"):
+            modal = I._modal_error(ss, method, f, p.a, H2)
+            for h in np.geomspace(2e-4, 4e-3, 5):
+                direct = I._psd_error(ss, h, method, f, p.a, H2)
+                assert abs(modal(h) - direct) <= 1e-10, (method, h, modal(h), direct)
+            fast = I.default_dt(ss, p.a, V, method)
+            saved = I._modal_error
+            try:
+                I._modal_error = lambda *a: None
+                slow = I.default_dt(ss, p.a, V, method)
+            finally:
+                I._modal_error = saved
+            assert fast == slow, (method, fast, slow)
