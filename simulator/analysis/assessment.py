@@ -257,15 +257,13 @@ class AssessmentPoint:
         return d
 
 
-def _check_total_work(scenario, speeds) -> None:
-    """The work of all speeds together against the limit of :mod:`simulator.engine.resources` (each
-    speed's plan checks its own): the steps of the fastest assessable speed, whose step is the finest."""
+def _check_total_work(scenario, runnable) -> None:
+    """Before any run, for the speeds that will run: each window against the record, and the work of
+    all of them together against the limit of :mod:`simulator.engine.resources` (each speed's plan
+    checks its own), from the steps of the fastest, whose step is the finest."""
     from simulator.engine import resources
     from simulator.engine.plan import plan_from_scenario
-    from simulator.model.stability import critical_speed
 
-    limit = critical_speed(scenario.vehicle).speed if scenario.contact.is_linear else math.inf
-    runnable = [v for v in speeds if not (limit == limit and v >= limit)]
     st = Settings.from_scenario(scenario)
     duration = scenario["simulation.duration_s"]
     for v in runnable:  # necessary, before any work (the filter edges are checked after the run)
@@ -400,13 +398,15 @@ def assess(scenario, speeds_m_s, method: str = "both", *, threads=None, progress
         raise InputError(f"method {method!r} is not one of: {', '.join(METHOD_CHOICES)}")
     methods = METHOD_CHOICES[method]
     speeds = [float(v) for v in speeds_m_s]
+    limit = math.inf  # the speeds at or above it are reported, not run
     if scenario.contact.is_linear:
         vc = critical_speed(scenario.vehicle)
         if vc.found and all(v >= vc.speed for v in speeds):
             raise InputError(f"no speed of {', '.join(f'{v * 3.6:g}' for v in speeds)} km/h is below the linear "
                              f"critical speed {vc.speed * 3.6:.2f} km/h: the linear model has nothing to assess "
                              "(lower the speeds, or use a nonlinear contact: --nonlinear)")
-    _check_total_work(scenario, speeds)
+        limit = vc.speed if vc.found else math.inf
+    _check_total_work(scenario, [v for v in speeds if v < limit])
     points = []
     for i, v in enumerate(speeds):
         points.append(assess_speed(scenario, v, methods, threads=threads, interrupted=interrupted))

@@ -110,17 +110,13 @@ def run(args) -> int:
     if distributed_requested(args):
         return _run_distributed(args, s)
     plan = plan_from_scenario(s, allow_unstable=args.allow_unstable)
-    _check_disk(args, plan, s)
+    size = _planned_size(args, plan, s)
     from simulator.workflows.runs import RunOutput
 
     output = RunOutput(args.out, args.store, args.float32, args.compress, args.force, args.resume) \
         if args.out else None
 
     def on_open(writer):
-        from simulator.io.runs import RunWriter
-
-        size = RunWriter.planned_size_bytes(plan.realisations, plan.n_record, args.store, args.float32,
-                                            plan.outputs)
         if not args.quiet and size > 1e9:
             print(f"bogie: the run file will be about {size / 1e9:.1f} GB", file=sys.stderr)
 
@@ -135,15 +131,18 @@ def run(args) -> int:
     return 0
 
 
-def _check_disk(args, plan, s) -> None:
-    """Refuse a run file larger than the free space where it goes, before the file exists."""
-    if not args.out or args.resume:  # a resume needs only what is left: the writer's block guard sees to it
-        return
+def _planned_size(args, plan, s) -> float:
+    """The run file's planned size [bytes] (0 without --out), refused before the file exists when it is
+    larger than the free space where it goes."""
+    if not args.out:
+        return 0.0
     from simulator.engine.resources import check_disk
     from simulator.io.runs import RunWriter
 
     size = RunWriter.planned_size_bytes(plan.realisations, plan.n_record, args.store, args.float32, plan.outputs)
-    check_disk(size, args.out, allow_large=s["simulation.allow_large"])
+    if not args.resume:  # a resume needs only what is left: the writer's block guard sees to it
+        check_disk(size, args.out, allow_large=s["simulation.allow_large"])
+    return size
 
 
 def _run_distributed(args, s) -> int:
@@ -160,15 +159,11 @@ def _run_distributed(args, s) -> int:
         raise InputError("--threads is for in-process runs; a worker's numba threads are its "
                          "NUMBA_NUM_THREADS (docs/distributed.md)")
     plan = plan_from_scenario(s, allow_unstable=args.allow_unstable)
-    _check_disk(args, plan, s)
+    size = _planned_size(args, plan, s)
     from simulator.workflows.distributed import distributed_ensemble, distributed_run_file
 
     with executor_from_args(args, desc="blocks") as executor:
         if args.out:
-            from simulator.io.runs import RunWriter
-
-            size = RunWriter.planned_size_bytes(plan.realisations, plan.n_record, args.store, args.float32,
-                                                plan.outputs)
             if not args.quiet and size > 1e9:
                 print(f"bogie: the run file will be about {size / 1e9:.1f} GB (its blocks pass through "
                       f"{args.out}.parts/ first)", file=sys.stderr)

@@ -114,6 +114,20 @@ def _step_maps(ss, dt: float, method: str):
     return get_method(method).step_maps(ss.A, ss.B, dt)
 
 
+def _eigenbasis(M: np.ndarray):
+    """(lam, V, V^-1) with M = V diag(lam) V^-1, or None when M is (nearly) defective: eigenvector
+    condition number above 1e8 or a reconstruction error above 1e-10 (the modal form would lose
+    digits)."""
+    lam, V = np.linalg.eig(M)
+    cond = np.linalg.cond(V)
+    if not (np.isfinite(cond) and cond < 1e8):
+        return None
+    Vinv = np.linalg.inv(V)
+    if np.linalg.norm(V @ np.diag(lam) @ Vinv - M) > 1e-10 * np.linalg.norm(M):
+        return None
+    return lam, V, Vinv
+
+
 def _resolvent_apply(M: np.ndarray, z: np.ndarray, rhs: np.ndarray) -> np.ndarray:
     """X[k] = (z[k] I - M)^-1 rhs[k] for every k, by M's eigen-decomposition.
 
@@ -121,12 +135,10 @@ def _resolvent_apply(M: np.ndarray, z: np.ndarray, rhs: np.ndarray) -> np.ndarra
     when M is (nearly) defective: eigenvector condition number above 1e8 or a
     reconstruction error above 1e-10 (then the modal form would lose digits).
     """
-    lam, V = np.linalg.eig(M)
-    cond = np.linalg.cond(V)
-    if np.isfinite(cond) and cond < 1e8:
-        Vinv = np.linalg.inv(V)
-        if np.linalg.norm(V @ np.diag(lam) @ Vinv - M) <= 1e-10 * np.linalg.norm(M):
-            return ((rhs @ Vinv.T) / (z[:, None] - lam[None, :])) @ V.T
+    basis = _eigenbasis(M)
+    if basis is not None:
+        lam, V, Vinv = basis
+        return ((rhs @ Vinv.T) / (z[:, None] - lam[None, :])) @ V.T
     n = M.shape[0]
     Z = z[:, None, None] * np.eye(n) - M
     return np.linalg.solve(Z, rhs[..., None])[..., 0]
@@ -278,13 +290,10 @@ def _modal_error(ss, method: str, f, a: float, H2: np.ndarray):
         return None
     from simulator.model.frequency_response import input_phasor
 
-    A = np.asarray(ss.A, float)
-    lam, V = np.linalg.eig(A)
-    if not (np.isfinite(np.linalg.cond(V)) and np.linalg.cond(V) < 1e8) or np.any(np.abs(lam) == 0):
+    basis = _eigenbasis(np.asarray(ss.A, float))
+    if basis is None or np.any(basis[0] == 0):
         return None
-    Vinv = np.linalg.inv(V)
-    if np.linalg.norm(V @ np.diag(lam) @ Vinv - A) > 1e-10 * np.linalg.norm(A):
-        return None
+    lam, V, Vinv = basis
     w = 2.0 * math.pi * np.asarray(f, dtype=float)
     U = input_phasor(w, a, ss.speed)
     UB = U @ (Vinv @ ss.B).T  # (n_f, n) modal input

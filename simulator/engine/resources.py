@@ -84,13 +84,19 @@ def check_memory(estimate: float, what: str, *, allow_large: bool = False,
                          "available; reduce the run or pass --allow-large")
 
 
+def free_bytes(path) -> float:
+    """Free bytes on the filesystem of the file ``path`` (its directory); infinite when it cannot be
+    read (the output policy reports a missing directory in its own words)."""
+    try:
+        return float(shutil.disk_usage(Path(path).parent).free)
+    except OSError:
+        return float("inf")
+
+
 def check_disk(size: float, path, what: str = "the run file", *, allow_large: bool = False) -> None:
     """Refuse a file of ``size`` bytes where the filesystem of ``path`` has less free space."""
-    parent = Path(path).parent if str(Path(path).parent) else Path(".")
-    try:
-        free = float(shutil.disk_usage(parent).free)
-    except OSError:
-        return  # the output policy reports a missing directory in its own words
+    parent = Path(path).parent
+    free = free_bytes(path)
     if size > free and not allow_large:
         raise InputError(f"{what} {str(path)!r} will be about {_gb(size)}, more than the {_gb(free)} free "
                          f"in {str(parent)!r}; store less (--store statistics, --float32, fewer realisations) "

@@ -15,9 +15,9 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from simulator.io import h5
 from simulator import interrupts
 from simulator.errors import WriteError
+from simulator.io import h5
 from simulator.io.files import PartialFile
 from simulator.io.runs import RUN_FORMAT, RUN_FORMAT_VERSION, TIME_CHUNK, Run, history_group, write_scales
 
@@ -63,6 +63,7 @@ class SelectionWriter:
         self.file = PartialFile(path, force=force, what="export", resumable=False)
         self.path, self.partial = self.file.path, self.file.partial
         self._f = None
+        self._broken = False
         try:
             with interrupts.critical():
                 self._check(h5.guarded(self._layout, run, channels, [int(r) for r in rows], times, dt,
@@ -152,4 +153,4 @@ class SelectionWriter:
     def abort(self) -> None:
         """Close and delete the partial output (an export is cheap to redo)."""
         f, self._f = self._f, None
-        h5.release(f, self.file, keep=False, flush=not getattr(self, "_broken", False))
+        h5.release(f, self.file, keep=False, flush=not self._broken)

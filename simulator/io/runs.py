@@ -30,10 +30,10 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from simulator.errors import InputError
-from simulator.io import h5
 from simulator import interrupts
-from simulator.errors import DiskFullError, WriteError
+from simulator.engine.resources import free_bytes  # module-level: the tests inject a full disk here
+from simulator.errors import DiskFullError, InputError, WriteError
+from simulator.io import h5
 from simulator.io.files import PartialFile, partial_path
 
 RUN_FORMAT = "bogie-hunting-run"
@@ -322,16 +322,6 @@ def _check_chunk_indexes(f) -> None:
             obj.id.get_num_chunks()
 
     f.visititems(visit)
-
-
-def free_bytes(path) -> float:
-    """Free bytes on the filesystem of ``path`` (its directory); infinite when it cannot be read."""
-    import shutil
-
-    try:
-        return float(shutil.disk_usage(Path(path).parent if str(Path(path).parent) else ".").free)
-    except OSError:
-        return float("inf")
 
 
 class RunWriter:
