@@ -643,11 +643,13 @@ def _contact(w: _Code, law: str, tag: str, y: str, a: str, yd: str, ad: str, eta
         w(f"cd_{tag} = {z} if cbig_{tag} else (({z} + 1.0) if cmid_{tag} else 1.0)", indent)
         w(f"cy0_{tag} = (PIO2 + MOREBITS) if cbig_{tag} else ((PIO4 + HALF_MOREBITS) if cmid_{tag} else 0.0)", indent)
         w(f"ct_{tag} = cn_{tag} * cn_{tag}; cs_{tag} = cd_{tag} * cd_{tag}", indent)
-        w(f"cpp_{tag} = (((AP0 * ct_{tag} + AP1 * cs_{tag}) * ct_{tag} + AP2 * cs_{tag} * cs_{tag}) * ct_{tag} "
-          f"+ AP3 * cs_{tag} * cs_{tag} * cs_{tag}) * ct_{tag} + AP4 * cs_{tag} * cs_{tag} * cs_{tag} * cs_{tag}", indent)
-        w(f"cqq_{tag} = ((((ct_{tag} + AQ0 * cs_{tag}) * ct_{tag} + AQ1 * cs_{tag} * cs_{tag}) * ct_{tag} "
-          f"+ AQ2 * cs_{tag} * cs_{tag} * cs_{tag}) * ct_{tag} + AQ3 * cs_{tag} * cs_{tag} * cs_{tag} * cs_{tag}) "
-          f"* ct_{tag} + AQ4 * cs_{tag} * cs_{tag} * cs_{tag} * cs_{tag} * cs_{tag}", indent)
+        # P and Q homogeneous in (t, s) by Estrin's scheme: the step is latency-bound (the stages are a
+        # chain): Horner's nine-deep chains held this kernel at 0.44-0.51 x the linear one, Estrin 0.57-0.61 x
+        w(f"ct2_{tag} = ct_{tag} * ct_{tag}; cts_{tag} = ct_{tag} * cs_{tag}; cs2_{tag} = cs_{tag} * cs_{tag}", indent)
+        w(f"cpp_{tag} = (AP0 * ct2_{tag} + AP1 * cts_{tag}) * ct2_{tag} "
+          f"+ (AP2 * ct2_{tag} + AP3 * cts_{tag} + AP4 * cs2_{tag}) * cs2_{tag}", indent)
+        w(f"cqq_{tag} = (ct_{tag} * ct2_{tag} + AQ0 * ct2_{tag} * cs_{tag} + AQ1 * cts_{tag} * cs_{tag}) * ct2_{tag} "
+          f"+ (AQ2 * ct2_{tag} + AQ3 * cts_{tag} + AQ4 * cs2_{tag}) * (cs2_{tag} * cs_{tag})", indent)
         # arctan(zs)/zs = an/ad (its series 1 - zs^2/3 below 1e-4)
         w(f"csmall_{tag} = {z} < 1e-4", indent)
         w(f"can_{tag} = (1.0 - {z} * {z} * THIRD) if csmall_{tag} else "

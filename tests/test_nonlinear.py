@@ -130,7 +130,11 @@ def _reference_rhs(p, contact, V, eta_front, eta_rear):
     f = p.kappa * p.Q
     mu_q = contact.friction_coefficient * p.Q
 
-    def g(u):  # the issue's Vermeulen-Johnson law
+    def g(u):  # the issue's laws, from their definitions (math.atan: not the kernels' arctan)
+        if contact.creep_law == "polach":
+            eps = math.pi / 4 * u
+            ka, ks = contact.polach_k_a * eps, contact.polach_k_s * eps
+            return 2 / math.pi * (ka / (1 + ka * ka) + math.atan(ks))
         return u - u * u / 3 + u**3 / 27 if u < 3 else 1.0
 
     def rhs(t, x):
@@ -168,14 +172,22 @@ def _smooth_track(seed=2, amplitude=4e-3):
     return eta
 
 
-def test_against_an_implicit_ode_solver_and_rk4_order_four():
+@pytest.mark.parametrize("contact, u_least", [
+    # mu low enough that u passes 3 (Vermeulen-Johnson's two branches) and, for Polach, that
+    # k_S eps = k_S (pi/4) u passes tan(3 pi/8) = 2.414: all three ranges of the kernels'
+    # arctan are used; k_A != k_S so that swapping them is an error
+    (Contact("polach", friction_coefficient=0.03, polach_k_a=0.6, polach_k_s=0.4), 2.414 / (0.4 * math.pi / 4)),
+    (Contact("vermeulen-johnson", friction_coefficient=0.03), 3.0),
+], ids=["polach", "vermeulen-johnson"])
+def test_against_an_implicit_ode_solver_and_rk4_order_four(contact, u_least):
     # Radau at rtol 1e-10 on the same equations and input is the exact solution for this
     # purpose. RK4's global error is C dt^4: halving dt divides it by 16 (12-20 accepted:
     # the higher-order terms at these steps move the ratio by a few per cent; a scheme of
-    # order 3 would give 8). The flange is off and the saturation active (u up to ~1).
+    # order 3 would give 8). The flange is off and the saturation active (u up to u_least or
+    # beyond, checked on the reference solution).
     from scipy.integrate import solve_ivp
 
-    p, contact = Y32, Contact("vermeulen-johnson", friction_coefficient=0.3)
+    p = Y32
     eta = _smooth_track()
     T = 1.0
     errors = []
@@ -188,9 +200,13 @@ def test_against_an_implicit_ode_solver_and_rk4_order_four():
         model = NonlinearModel(p, V, contact, dt, resolve_outputs(None))
         model.advance(np.ascontiguousarray(rows[:, None]), n_a, x, n)
         rhs = _reference_rhs(p, contact, V, lambda t: eta(V * t + 2 * p.a), lambda t: eta(V * t))
-        sol = solve_ivp(rhs, (0.0, n * dt), np.zeros(12), method="Radau", rtol=1e-10, atol=1e-15)
+        sol = solve_ivp(rhs, (0.0, n * dt), np.zeros(12), method="Radau", rtol=1e-10, atol=1e-15, dense_output=True)
         errors.append(np.max(np.abs(x[:, 0] - sol.y[:, -1]) / np.max(np.abs(sol.y), axis=1).clip(1e-30)))
-    # the motion saturates the creep forces: u beyond 0.5 somewhere (the check is not of a linear model)
+    # the largest u of the reference motion, front wheelset (q 2, 3; q' 8, 9)
+    t = np.linspace(0.0, n * dt, 2001)
+    y = sol.sol(t)
+    xi = np.hypot(p.e * y[9] / V + p.gamma_e * (y[2] - eta(V * t + 2 * p.a)) / p.r, y[8] / V - y[3])
+    assert np.max(p.kappa * xi / contact.friction_coefficient) > u_least
     assert errors[-1] < 1e-6
     r1, r2 = errors[0] / errors[1], errors[1] / errors[2]
     assert 12 < r1 < 20 and 12 < r2 < 20, errors

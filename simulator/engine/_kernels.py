@@ -1785,8 +1785,9 @@ def _nl_rk4_block_polach(blk, x, eta, n_a, n_steps, ka, ca, cp, r, dt, out, stat
             cd_f1 = czs_f1 if cbig_f1 else ((czs_f1 + 1.0) if cmid_f1 else 1.0)
             cy0_f1 = (PIO2 + MOREBITS) if cbig_f1 else ((PIO4 + HALF_MOREBITS) if cmid_f1 else 0.0)
             ct_f1 = cn_f1 * cn_f1; cs_f1 = cd_f1 * cd_f1
-            cpp_f1 = (((AP0 * ct_f1 + AP1 * cs_f1) * ct_f1 + AP2 * cs_f1 * cs_f1) * ct_f1 + AP3 * cs_f1 * cs_f1 * cs_f1) * ct_f1 + AP4 * cs_f1 * cs_f1 * cs_f1 * cs_f1
-            cqq_f1 = ((((ct_f1 + AQ0 * cs_f1) * ct_f1 + AQ1 * cs_f1 * cs_f1) * ct_f1 + AQ2 * cs_f1 * cs_f1 * cs_f1) * ct_f1 + AQ3 * cs_f1 * cs_f1 * cs_f1 * cs_f1) * ct_f1 + AQ4 * cs_f1 * cs_f1 * cs_f1 * cs_f1 * cs_f1
+            ct2_f1 = ct_f1 * ct_f1; cts_f1 = ct_f1 * cs_f1; cs2_f1 = cs_f1 * cs_f1
+            cpp_f1 = (AP0 * ct2_f1 + AP1 * cts_f1) * ct2_f1 + (AP2 * ct2_f1 + AP3 * cts_f1 + AP4 * cs2_f1) * cs2_f1
+            cqq_f1 = (ct_f1 * ct2_f1 + AQ0 * ct2_f1 * cs_f1 + AQ1 * cts_f1 * cs_f1) * ct2_f1 + (AQ2 * ct2_f1 + AQ3 * cts_f1 + AQ4 * cs2_f1) * (cs2_f1 * cs_f1)
             csmall_f1 = czs_f1 < 1e-4
             can_f1 = (1.0 - czs_f1 * czs_f1 * THIRD) if csmall_f1 else (cy0_f1 * cd_f1 * cqq_f1 + cn_f1 * (cqq_f1 + ct_f1 * cpp_f1))
             cad_f1 = 1.0 if csmall_f1 else cd_f1 * cqq_f1 * czs_f1
@@ -1806,8 +1807,9 @@ def _nl_rk4_block_polach(blk, x, eta, n_a, n_steps, ka, ca, cp, r, dt, out, stat
             cd_r1 = czs_r1 if cbig_r1 else ((czs_r1 + 1.0) if cmid_r1 else 1.0)
             cy0_r1 = (PIO2 + MOREBITS) if cbig_r1 else ((PIO4 + HALF_MOREBITS) if cmid_r1 else 0.0)
             ct_r1 = cn_r1 * cn_r1; cs_r1 = cd_r1 * cd_r1
-            cpp_r1 = (((AP0 * ct_r1 + AP1 * cs_r1) * ct_r1 + AP2 * cs_r1 * cs_r1) * ct_r1 + AP3 * cs_r1 * cs_r1 * cs_r1) * ct_r1 + AP4 * cs_r1 * cs_r1 * cs_r1 * cs_r1
-            cqq_r1 = ((((ct_r1 + AQ0 * cs_r1) * ct_r1 + AQ1 * cs_r1 * cs_r1) * ct_r1 + AQ2 * cs_r1 * cs_r1 * cs_r1) * ct_r1 + AQ3 * cs_r1 * cs_r1 * cs_r1 * cs_r1) * ct_r1 + AQ4 * cs_r1 * cs_r1 * cs_r1 * cs_r1 * cs_r1
+            ct2_r1 = ct_r1 * ct_r1; cts_r1 = ct_r1 * cs_r1; cs2_r1 = cs_r1 * cs_r1
+            cpp_r1 = (AP0 * ct2_r1 + AP1 * cts_r1) * ct2_r1 + (AP2 * ct2_r1 + AP3 * cts_r1 + AP4 * cs2_r1) * cs2_r1
+            cqq_r1 = (ct_r1 * ct2_r1 + AQ0 * ct2_r1 * cs_r1 + AQ1 * cts_r1 * cs_r1) * ct2_r1 + (AQ2 * ct2_r1 + AQ3 * cts_r1 + AQ4 * cs2_r1) * (cs2_r1 * cs_r1)
             csmall_r1 = czs_r1 < 1e-4
             can_r1 = (1.0 - czs_r1 * czs_r1 * THIRD) if csmall_r1 else (cy0_r1 * cd_r1 * cqq_r1 + cn_r1 * (cqq_r1 + ct_r1 * cpp_r1))
             cad_r1 = 1.0 if csmall_r1 else cd_r1 * cqq_r1 * czs_r1
@@ -1862,8 +1864,9 @@ def _nl_rk4_block_polach(blk, x, eta, n_a, n_steps, ka, ca, cp, r, dt, out, stat
             cd_f2 = czs_f2 if cbig_f2 else ((czs_f2 + 1.0) if cmid_f2 else 1.0)
             cy0_f2 = (PIO2 + MOREBITS) if cbig_f2 else ((PIO4 + HALF_MOREBITS) if cmid_f2 else 0.0)
             ct_f2 = cn_f2 * cn_f2; cs_f2 = cd_f2 * cd_f2
-            cpp_f2 = (((AP0 * ct_f2 + AP1 * cs_f2) * ct_f2 + AP2 * cs_f2 * cs_f2) * ct_f2 + AP3 * cs_f2 * cs_f2 * cs_f2) * ct_f2 + AP4 * cs_f2 * cs_f2 * cs_f2 * cs_f2
-            cqq_f2 = ((((ct_f2 + AQ0 * cs_f2) * ct_f2 + AQ1 * cs_f2 * cs_f2) * ct_f2 + AQ2 * cs_f2 * cs_f2 * cs_f2) * ct_f2 + AQ3 * cs_f2 * cs_f2 * cs_f2 * cs_f2) * ct_f2 + AQ4 * cs_f2 * cs_f2 * cs_f2 * cs_f2 * cs_f2
+            ct2_f2 = ct_f2 * ct_f2; cts_f2 = ct_f2 * cs_f2; cs2_f2 = cs_f2 * cs_f2
+            cpp_f2 = (AP0 * ct2_f2 + AP1 * cts_f2) * ct2_f2 + (AP2 * ct2_f2 + AP3 * cts_f2 + AP4 * cs2_f2) * cs2_f2
+            cqq_f2 = (ct_f2 * ct2_f2 + AQ0 * ct2_f2 * cs_f2 + AQ1 * cts_f2 * cs_f2) * ct2_f2 + (AQ2 * ct2_f2 + AQ3 * cts_f2 + AQ4 * cs2_f2) * (cs2_f2 * cs_f2)
             csmall_f2 = czs_f2 < 1e-4
             can_f2 = (1.0 - czs_f2 * czs_f2 * THIRD) if csmall_f2 else (cy0_f2 * cd_f2 * cqq_f2 + cn_f2 * (cqq_f2 + ct_f2 * cpp_f2))
             cad_f2 = 1.0 if csmall_f2 else cd_f2 * cqq_f2 * czs_f2
@@ -1883,8 +1886,9 @@ def _nl_rk4_block_polach(blk, x, eta, n_a, n_steps, ka, ca, cp, r, dt, out, stat
             cd_r2 = czs_r2 if cbig_r2 else ((czs_r2 + 1.0) if cmid_r2 else 1.0)
             cy0_r2 = (PIO2 + MOREBITS) if cbig_r2 else ((PIO4 + HALF_MOREBITS) if cmid_r2 else 0.0)
             ct_r2 = cn_r2 * cn_r2; cs_r2 = cd_r2 * cd_r2
-            cpp_r2 = (((AP0 * ct_r2 + AP1 * cs_r2) * ct_r2 + AP2 * cs_r2 * cs_r2) * ct_r2 + AP3 * cs_r2 * cs_r2 * cs_r2) * ct_r2 + AP4 * cs_r2 * cs_r2 * cs_r2 * cs_r2
-            cqq_r2 = ((((ct_r2 + AQ0 * cs_r2) * ct_r2 + AQ1 * cs_r2 * cs_r2) * ct_r2 + AQ2 * cs_r2 * cs_r2 * cs_r2) * ct_r2 + AQ3 * cs_r2 * cs_r2 * cs_r2 * cs_r2) * ct_r2 + AQ4 * cs_r2 * cs_r2 * cs_r2 * cs_r2 * cs_r2
+            ct2_r2 = ct_r2 * ct_r2; cts_r2 = ct_r2 * cs_r2; cs2_r2 = cs_r2 * cs_r2
+            cpp_r2 = (AP0 * ct2_r2 + AP1 * cts_r2) * ct2_r2 + (AP2 * ct2_r2 + AP3 * cts_r2 + AP4 * cs2_r2) * cs2_r2
+            cqq_r2 = (ct_r2 * ct2_r2 + AQ0 * ct2_r2 * cs_r2 + AQ1 * cts_r2 * cs_r2) * ct2_r2 + (AQ2 * ct2_r2 + AQ3 * cts_r2 + AQ4 * cs2_r2) * (cs2_r2 * cs_r2)
             csmall_r2 = czs_r2 < 1e-4
             can_r2 = (1.0 - czs_r2 * czs_r2 * THIRD) if csmall_r2 else (cy0_r2 * cd_r2 * cqq_r2 + cn_r2 * (cqq_r2 + ct_r2 * cpp_r2))
             cad_r2 = 1.0 if csmall_r2 else cd_r2 * cqq_r2 * czs_r2
@@ -1917,8 +1921,9 @@ def _nl_rk4_block_polach(blk, x, eta, n_a, n_steps, ka, ca, cp, r, dt, out, stat
             cd_f3 = czs_f3 if cbig_f3 else ((czs_f3 + 1.0) if cmid_f3 else 1.0)
             cy0_f3 = (PIO2 + MOREBITS) if cbig_f3 else ((PIO4 + HALF_MOREBITS) if cmid_f3 else 0.0)
             ct_f3 = cn_f3 * cn_f3; cs_f3 = cd_f3 * cd_f3
-            cpp_f3 = (((AP0 * ct_f3 + AP1 * cs_f3) * ct_f3 + AP2 * cs_f3 * cs_f3) * ct_f3 + AP3 * cs_f3 * cs_f3 * cs_f3) * ct_f3 + AP4 * cs_f3 * cs_f3 * cs_f3 * cs_f3
-            cqq_f3 = ((((ct_f3 + AQ0 * cs_f3) * ct_f3 + AQ1 * cs_f3 * cs_f3) * ct_f3 + AQ2 * cs_f3 * cs_f3 * cs_f3) * ct_f3 + AQ3 * cs_f3 * cs_f3 * cs_f3 * cs_f3) * ct_f3 + AQ4 * cs_f3 * cs_f3 * cs_f3 * cs_f3 * cs_f3
+            ct2_f3 = ct_f3 * ct_f3; cts_f3 = ct_f3 * cs_f3; cs2_f3 = cs_f3 * cs_f3
+            cpp_f3 = (AP0 * ct2_f3 + AP1 * cts_f3) * ct2_f3 + (AP2 * ct2_f3 + AP3 * cts_f3 + AP4 * cs2_f3) * cs2_f3
+            cqq_f3 = (ct_f3 * ct2_f3 + AQ0 * ct2_f3 * cs_f3 + AQ1 * cts_f3 * cs_f3) * ct2_f3 + (AQ2 * ct2_f3 + AQ3 * cts_f3 + AQ4 * cs2_f3) * (cs2_f3 * cs_f3)
             csmall_f3 = czs_f3 < 1e-4
             can_f3 = (1.0 - czs_f3 * czs_f3 * THIRD) if csmall_f3 else (cy0_f3 * cd_f3 * cqq_f3 + cn_f3 * (cqq_f3 + ct_f3 * cpp_f3))
             cad_f3 = 1.0 if csmall_f3 else cd_f3 * cqq_f3 * czs_f3
@@ -1938,8 +1943,9 @@ def _nl_rk4_block_polach(blk, x, eta, n_a, n_steps, ka, ca, cp, r, dt, out, stat
             cd_r3 = czs_r3 if cbig_r3 else ((czs_r3 + 1.0) if cmid_r3 else 1.0)
             cy0_r3 = (PIO2 + MOREBITS) if cbig_r3 else ((PIO4 + HALF_MOREBITS) if cmid_r3 else 0.0)
             ct_r3 = cn_r3 * cn_r3; cs_r3 = cd_r3 * cd_r3
-            cpp_r3 = (((AP0 * ct_r3 + AP1 * cs_r3) * ct_r3 + AP2 * cs_r3 * cs_r3) * ct_r3 + AP3 * cs_r3 * cs_r3 * cs_r3) * ct_r3 + AP4 * cs_r3 * cs_r3 * cs_r3 * cs_r3
-            cqq_r3 = ((((ct_r3 + AQ0 * cs_r3) * ct_r3 + AQ1 * cs_r3 * cs_r3) * ct_r3 + AQ2 * cs_r3 * cs_r3 * cs_r3) * ct_r3 + AQ3 * cs_r3 * cs_r3 * cs_r3 * cs_r3) * ct_r3 + AQ4 * cs_r3 * cs_r3 * cs_r3 * cs_r3 * cs_r3
+            ct2_r3 = ct_r3 * ct_r3; cts_r3 = ct_r3 * cs_r3; cs2_r3 = cs_r3 * cs_r3
+            cpp_r3 = (AP0 * ct2_r3 + AP1 * cts_r3) * ct2_r3 + (AP2 * ct2_r3 + AP3 * cts_r3 + AP4 * cs2_r3) * cs2_r3
+            cqq_r3 = (ct_r3 * ct2_r3 + AQ0 * ct2_r3 * cs_r3 + AQ1 * cts_r3 * cs_r3) * ct2_r3 + (AQ2 * ct2_r3 + AQ3 * cts_r3 + AQ4 * cs2_r3) * (cs2_r3 * cs_r3)
             csmall_r3 = czs_r3 < 1e-4
             can_r3 = (1.0 - czs_r3 * czs_r3 * THIRD) if csmall_r3 else (cy0_r3 * cd_r3 * cqq_r3 + cn_r3 * (cqq_r3 + ct_r3 * cpp_r3))
             cad_r3 = 1.0 if csmall_r3 else cd_r3 * cqq_r3 * czs_r3
@@ -1972,8 +1978,9 @@ def _nl_rk4_block_polach(blk, x, eta, n_a, n_steps, ka, ca, cp, r, dt, out, stat
             cd_f4 = czs_f4 if cbig_f4 else ((czs_f4 + 1.0) if cmid_f4 else 1.0)
             cy0_f4 = (PIO2 + MOREBITS) if cbig_f4 else ((PIO4 + HALF_MOREBITS) if cmid_f4 else 0.0)
             ct_f4 = cn_f4 * cn_f4; cs_f4 = cd_f4 * cd_f4
-            cpp_f4 = (((AP0 * ct_f4 + AP1 * cs_f4) * ct_f4 + AP2 * cs_f4 * cs_f4) * ct_f4 + AP3 * cs_f4 * cs_f4 * cs_f4) * ct_f4 + AP4 * cs_f4 * cs_f4 * cs_f4 * cs_f4
-            cqq_f4 = ((((ct_f4 + AQ0 * cs_f4) * ct_f4 + AQ1 * cs_f4 * cs_f4) * ct_f4 + AQ2 * cs_f4 * cs_f4 * cs_f4) * ct_f4 + AQ3 * cs_f4 * cs_f4 * cs_f4 * cs_f4) * ct_f4 + AQ4 * cs_f4 * cs_f4 * cs_f4 * cs_f4 * cs_f4
+            ct2_f4 = ct_f4 * ct_f4; cts_f4 = ct_f4 * cs_f4; cs2_f4 = cs_f4 * cs_f4
+            cpp_f4 = (AP0 * ct2_f4 + AP1 * cts_f4) * ct2_f4 + (AP2 * ct2_f4 + AP3 * cts_f4 + AP4 * cs2_f4) * cs2_f4
+            cqq_f4 = (ct_f4 * ct2_f4 + AQ0 * ct2_f4 * cs_f4 + AQ1 * cts_f4 * cs_f4) * ct2_f4 + (AQ2 * ct2_f4 + AQ3 * cts_f4 + AQ4 * cs2_f4) * (cs2_f4 * cs_f4)
             csmall_f4 = czs_f4 < 1e-4
             can_f4 = (1.0 - czs_f4 * czs_f4 * THIRD) if csmall_f4 else (cy0_f4 * cd_f4 * cqq_f4 + cn_f4 * (cqq_f4 + ct_f4 * cpp_f4))
             cad_f4 = 1.0 if csmall_f4 else cd_f4 * cqq_f4 * czs_f4
@@ -1993,8 +2000,9 @@ def _nl_rk4_block_polach(blk, x, eta, n_a, n_steps, ka, ca, cp, r, dt, out, stat
             cd_r4 = czs_r4 if cbig_r4 else ((czs_r4 + 1.0) if cmid_r4 else 1.0)
             cy0_r4 = (PIO2 + MOREBITS) if cbig_r4 else ((PIO4 + HALF_MOREBITS) if cmid_r4 else 0.0)
             ct_r4 = cn_r4 * cn_r4; cs_r4 = cd_r4 * cd_r4
-            cpp_r4 = (((AP0 * ct_r4 + AP1 * cs_r4) * ct_r4 + AP2 * cs_r4 * cs_r4) * ct_r4 + AP3 * cs_r4 * cs_r4 * cs_r4) * ct_r4 + AP4 * cs_r4 * cs_r4 * cs_r4 * cs_r4
-            cqq_r4 = ((((ct_r4 + AQ0 * cs_r4) * ct_r4 + AQ1 * cs_r4 * cs_r4) * ct_r4 + AQ2 * cs_r4 * cs_r4 * cs_r4) * ct_r4 + AQ3 * cs_r4 * cs_r4 * cs_r4 * cs_r4) * ct_r4 + AQ4 * cs_r4 * cs_r4 * cs_r4 * cs_r4 * cs_r4
+            ct2_r4 = ct_r4 * ct_r4; cts_r4 = ct_r4 * cs_r4; cs2_r4 = cs_r4 * cs_r4
+            cpp_r4 = (AP0 * ct2_r4 + AP1 * cts_r4) * ct2_r4 + (AP2 * ct2_r4 + AP3 * cts_r4 + AP4 * cs2_r4) * cs2_r4
+            cqq_r4 = (ct_r4 * ct2_r4 + AQ0 * ct2_r4 * cs_r4 + AQ1 * cts_r4 * cs_r4) * ct2_r4 + (AQ2 * ct2_r4 + AQ3 * cts_r4 + AQ4 * cs2_r4) * (cs2_r4 * cs_r4)
             csmall_r4 = czs_r4 < 1e-4
             can_r4 = (1.0 - czs_r4 * czs_r4 * THIRD) if csmall_r4 else (cy0_r4 * cd_r4 * cqq_r4 + cn_r4 * (cqq_r4 + ct_r4 * cpp_r4))
             cad_r4 = 1.0 if csmall_r4 else cd_r4 * cqq_r4 * czs_r4
