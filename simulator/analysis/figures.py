@@ -170,7 +170,7 @@ def _response_figure(scenario, f, speed_km_h, key, title, y_log) -> FigureData:
 
 
 def fig4_frequency_response(scenario, f=FIG4_F_HZ, speed_km_h=RESPONSE_SPEED_KM_H) -> FigureData:
-    """Fig. 4: |H| of the frame's lateral displacement at centre/front/rear, 0-20 Hz (eq. 24)."""
+    """Fig. 4: ``|H|`` of the frame's lateral displacement at centre/front/rear, 0-20 Hz (eq. 24)."""
     return _response_figure(scenario, f, speed_km_h, "fig04_frequency_response",
                             "Fig. 4: frequency response of the bogie", y_log=True)
 

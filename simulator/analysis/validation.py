@@ -17,7 +17,7 @@ false-alarm rate:
    away for the bin counts used (see :func:`false_alarm_bins`).
 3. **PSD level**: the bias-corrected mean log ratio over those bins, as a z-score
    whose variance accounts for the correlation of neighbouring Hann bins;
-   |z| <= 3. False-alarm rate 0.27 %.
+   ``|z| <= 3``. False-alarm rate 0.27 %.
 
 Bins where the reference is negligible (below 1e-3 of its median: the
 geometric-filter notches and the band edges) are excluded and reported. The

@@ -228,7 +228,7 @@ class EnsembleResult:
     completed : int
         Realisations finished (all unless interrupted).
     max_wheelset_displacement : float
-        Largest |y_i - eta_i| over the realisations whose states were kept (the
+        Largest ``|y_i - eta_i|`` over the realisations whose states were kept (the
         first block, or all with --store all / --allow-unstable) [m].
     max_creepage : float
         Largest lateral creepage over the same realisations [-].
@@ -330,7 +330,7 @@ def predicted_rms(plan: RunPlan) -> np.ndarray:
 def expected_mean_square(plan: RunPlan) -> np.ndarray:
     """Exact expected band mean square (n_y,) of this discretised run [unit^2].
 
-    Spectral track: sum over its harmonics of E[A_k^2] / 2 |H_d(f_k)|^2, with
+    Spectral track: sum over its harmonics of E[A_k^2] / 2 ``|H_d(f_k)|^2``, with
     H_d the output response of the discrete scheme (RK4 or first-order hold)
     to the two delayed inputs. Other tracks (statistics from Welch band
     integrals): the band integral of the window-smoothed discrete-scheme PSD
@@ -498,7 +498,7 @@ def validity_warnings(plan: RunPlan, max_y: float, max_creep: float,
     max_y : float
         Largest wheelset lateral displacement relative to the track [m].
     max_creep : float
-        Largest lateral creepage |y_i'/V - alpha_i| [-].
+        Largest lateral creepage ``|y_i'/V - alpha_i|`` [-].
     flange_clearance : float
         [m]; friction : float, mu [-] (creep forces saturate beyond mu / kappa).
     """

@@ -219,7 +219,7 @@ def _error_grid(ss, f_max: float) -> np.ndarray:
 def default_dt(ss, a: float, V: float, method: str, f_max: float = 20.0, tol: float = 1e-3) -> float:
     """Largest time step [s] whose acceleration PSD error stays below ``tol`` up to ``f_max``.
 
-    The error is max over f in (0, f_max] [Hz] of | |H_d|^2 / |H|^2 - 1 |, H_d
+    The error is max over f in (0, f_max] [Hz] of ``| |H_d|^2 / |H|^2 - 1 |``, H_d
     from :func:`discrete_response`, H the continuous response; it is evaluated
     on a 4000-point grid plus the modes' damped frequencies.  For rk4 the step
     is also kept <= 0.5 x its stability limit (rk4: :func:`rk4_stability_limit`).  The exact scheme's
@@ -360,7 +360,7 @@ class Discretisation:
     transform_cond : float
         cond(T) of the modal transform (nan if not ``"modal"``).
     transform_residual : float
-        ||T Lambda T^-1 - Phi||_F / ||Phi||_F of the modal form (nan if not ``"modal"``).
+        ``||T Lambda T^-1 - Phi||_F / ||Phi||_F`` of the modal form (nan if not ``"modal"``).
     outputs : tuple of Output
         The outputs of the rows of ``c`` (the state space's).
     """
@@ -465,8 +465,8 @@ def advance(disc: Discretisation, eta, n_a: int, x, n_steps: int, *, out=None, s
         Accumulator of y^2 over the steps, updated in place; a zero one is
         allocated if None.
     vmax : ndarray (2, L), optional
-        Running maxima, updated in place, of |y_i - eta_i| (row 0) and of the
-        lateral creepage |y_i'/V - alpha_i| (row 1) over both wheelsets and the
+        Running maxima, updated in place, of ``|y_i - eta_i|`` (row 0) and of the
+        lateral creepage ``|y_i'/V - alpha_i|`` (row 1) over both wheelsets and the
         steps (the validity warnings); None skips them.
     threads : int, optional
         numba threads for this call (restored afterwards); default: numba's

@@ -98,7 +98,7 @@ def rk4_stability_limit(A: np.ndarray) -> float:
     """Largest time step [s] for which classical RK4 is stable on x' = A x.
 
     The limit is the smallest, over the eigenvalues lambda of A with
-    Re(lambda) < 0, of the first h > 0 at which |R(lambda h)| exceeds 1,
+    Re(lambda) < 0, of the first h > 0 at which ``|R(lambda h)|`` exceeds 1,
     R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24, located by a scan and bisection
     to 1e-9 relative.  Eigenvalues with Re(lambda) >= 0 (a physically
     unstable or neutral mode, e.g. above the critical speed) are ignored: no

@@ -41,7 +41,7 @@ class Model(Protocol):
         ``out`` (n_steps, n_y, L) and ``states`` (n_steps, 12, L) receive the
         outputs and states at the start of every step (None: not wanted);
         ``sumsq`` (n_y, L) accumulates the squares of the outputs; ``vmax``
-        (2, L) the running maxima of |y_i - eta_i| and |y_i'/V - alpha_i| (the
+        (2, L) the running maxima of ``|y_i - eta_i|`` and ``|y_i'/V - alpha_i|`` (the
         validity warnings). Realisation l's numbers depend on nothing but its own lane.
         """
 

@@ -120,7 +120,7 @@ def input_combination_zeros(p: BogieParameters, V: float, f_max: float) -> np.nd
 def acceleration_psd(p: BogieParameters, V: float, psd: TrackPSD, f) -> np.ndarray:
     """One-sided acceleration PSD per Hz [(m/s^2)^2/Hz] at centre, front, rear, shape (n_f, 3).
 
-    Eq. (17), G_b = omega^4 G(omega) |H|^2, converted to a one-sided density per
+    Eq. (17), G_b = omega^4 G(omega) ``|H|^2``, converted to a one-sided density per
     Hz in the PSD's convention, so that the mean square is its plain integral
     over f (``psd.one_sided_per_hz``; for ``paper`` this is 2 G_b(2 pi f)).
     """
@@ -206,8 +206,8 @@ def output_response(p: BogieParameters, V: float, f, outputs=None) -> OutputResp
 def output_psd(p: BogieParameters, V: float, psd: TrackPSD, f, outputs=None) -> np.ndarray:
     """One-sided PSD per Hz (n_f, n_y) of the selected outputs [unit^2/Hz].
 
-    |H_y|^2 times the track's one-sided PSD per Hz in its convention; for the
-    frame accelerations exactly eq. (17), omega^4 G |H|^2 (as
+    ``|H_y|^2`` times the track's one-sided PSD per Hz in its convention; for the
+    frame accelerations exactly eq. (17), omega^4 G ``|H|^2`` (as
     :func:`acceleration_psd`).
     """
     outs, idx, need_kin = _selection(outputs)
@@ -333,7 +333,7 @@ def output_rms(
     outputs : None, "all", str or sequence
         Default: the three frame accelerations.
     weight : callable, optional
-        ``weight(f)`` [1]: a power gain multiplying the PSD (a filter's |H(f)|^2),
+        ``weight(f)`` [1]: a power gain multiplying the PSD (a filter's ``|H(f)|^2``),
         for the r.m.s. of the filtered outputs.
     """
     outs, idx, need_kin = _selection(outputs)
@@ -406,7 +406,7 @@ def rms_acceleration(
 
 
 def peak_frequency(p: BogieParameters, V: float, f_max: float = 20.0) -> float:
-    """Frequency [Hz] of the largest |H| of the frame's lateral displacement at its centre."""
+    """Frequency [Hz] of the largest ``|H|`` of the frame's lateral displacement at its centre."""
     from scipy.optimize import minimize_scalar
 
     from simulator.model.stability import eigenvalues

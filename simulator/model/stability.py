@@ -28,14 +28,14 @@ class Modes:
     frequency_hz : ndarray
         Damped frequency Im(lambda) / (2 pi) [Hz].
     natural_frequency_hz : ndarray
-        Undamped natural frequency |lambda| / (2 pi) [Hz].
+        Undamped natural frequency ``|lambda|`` / (2 pi) [Hz].
     damping_ratio : ndarray
-        -Re(lambda) / |lambda| [-]; negative for a growing mode.
+        -Re(lambda) / ``|lambda|`` [-]; negative for a growing mode.
     dominant : tuple of str
         The generalised coordinate (``COORDINATES``) with the largest share of the
         displacement part of the mode shape.
     shares : ndarray, shape (n_modes, 6)
-        |shape|^2 per coordinate, normalised to sum to 1. Angles are scaled by
+        ``|shape|^2`` per coordinate, normalised to sum to 1. Angles are scaled by
         the half wheelbase a so that they compare with lateral displacements.
     shapes : ndarray of complex, shape (n_modes, 6)
         The displacement part of each mode shape, angles scaled by a [m per m],

@@ -87,7 +87,7 @@ class StreamingDecimator:
         return self.fs / self.q
 
     def power_gain(self, f):
-        """|H(f)|^2 of the anti-alias filter (1 without decimation)."""
+        """``|H(f)|^2`` of the anti-alias filter (1 without decimation)."""
         import numpy as np
 
         f = np.atleast_1d(np.asarray(f, dtype=float))
@@ -189,7 +189,7 @@ class StreamingFIRDecimator:
     history would reach before the record are never produced. Rows are independent
     signals (channels x realisations).
 
-    :meth:`power_gain` (the cascade's, |H1(f)|^2 |H2(f)|^2 with H2 at the intermediate
+    :meth:`power_gain` (the cascade's, ``|H1(f)|^2 |H2(f)|^2`` with H2 at the intermediate
     rate) enters the reference of every estimate made from the output. Measured: pass band
     within 4.2e-4 of 1 in power, aliases at most 3.9e-7 (-64 dB) for q = 32.
     """
@@ -219,7 +219,7 @@ class StreamingFIRDecimator:
         return self.stages[0][0]
 
     def power_gain(self, f, fs: float):
-        """|H(f)|^2 of the cascade at frequencies f [Hz] for the input rate fs [Hz]."""
+        """``|H(f)|^2`` of the cascade at frequencies f [Hz] for the input rate fs [Hz]."""
         import numpy as np
         from scipy.signal import freqz
 

@@ -21,8 +21,8 @@ import numpy as np
 from simulator.errors import InputError
 
 #: Correlation coefficients between the squared magnitudes of Hann-windowed DFT
-#: bins one and two bins apart (white-noise values: |(-1/4)/(3/8)|^2 = 4/9 and
-#: |(1/16)/(3/8)|^2 = 1/36 from the DFT of w^2 for the Hann window).
+#: bins one and two bins apart (white-noise values: ``|(-1/4)/(3/8)|^2 = 4/9`` and
+#: ``|(1/16)/(3/8)|^2 = 1/36`` from the DFT of w^2 for the Hann window).
 HANN_BIN_CORRELATION = (4.0 / 9.0, 1.0 / 36.0)
 
 
@@ -62,7 +62,7 @@ def welch(x: np.ndarray, fs: float, nperseg: int, axis: int = -1) -> tuple[np.nd
 
 @functools.lru_cache(maxsize=16)
 def _hann_kernel(nperseg: int, oversample: int, half_width_bins: int) -> np.ndarray:
-    """|W(d)|^2 / sum w^2 of the periodic Hann window at d = k fs / (nperseg oversample),
+    """``|W(d)|^2`` / sum w^2 of the periodic Hann window at d = k fs / (nperseg oversample),
     k = -half_width_bins oversample .. +half_width_bins oversample (a zero-padded FFT
     evaluates the DTFT exactly on that grid)."""
     from scipy.signal import get_window
@@ -109,10 +109,10 @@ def window_smoothed(reference: Callable[[np.ndarray], np.ndarray], freqs: np.nda
                     nperseg: int, oversample: int = 16, half_width_bins: int = 24) -> np.ndarray:
     """Expected Welch estimate of a process with one-sided PSD ``reference(f)`` [unit/Hz].
 
-    E[welch](f) = integral S1(|f - d|) K(d) dd for f > 0 (half that at f = 0, which
-    scipy does not double), with K(d) = |W(d)|^2 / (fs sum w^2) the Hann
+    E[welch](f) = integral S1(``|f - d|``) K(d) dd for f > 0 (half that at f = 0, which
+    scipy does not double), with K(d) = ``|W(d)|^2`` / (fs sum w^2) the Hann
     window's spectral window, which integrates to 1: the resolution bias a true
-    PSD picks up. The |.| folds the negative-frequency lobe onto positive
+    PSD picks up. The ``|.|`` folds the negative-frequency lobe onto positive
     frequencies, as the one-sided estimate does. K is applied over
     +-``half_width_bins`` bins (Hann sidelobes fall as 1/f^3: the neglected tail
     holds < 1e-6 of K's mass) on a grid ``oversample`` times finer than the bins.
@@ -167,7 +167,7 @@ class PSDCheck:
         z-score of the mean log(estimate / reference), bias-corrected, with a
         variance that accounts for the correlation of neighbouring Hann bins.
     z_limit : float
-        Acceptance limit on |log_ratio_z|.
+        Acceptance limit on ``|log_ratio_z|``.
     nu : float
         Equivalent degrees of freedom per bin.
     band : (float, float)
@@ -253,7 +253,7 @@ class WelchAccumulator:
     """Per-realisation Welch PSDs, accumulated from streamed chunks (an engine accumulator).
 
     For every channel (the run's outputs, then the two inputs eta_front and
-    eta_rear) and every realisation it sums |FFT|^2 of Hann-windowed,
+    eta_rear) and every realisation it sums ``|FFT|^2`` of Hann-windowed,
     50 %-overlapping segments as the chunks arrive, so nothing longer than a
     segment is kept. At the end of each block of realisations the
     per-realisation PSDs are formed (one-sided, per Hz, exactly what
@@ -285,9 +285,10 @@ class WelchAccumulator:
     decimation : int
         q: the estimate is made at fs / q.
 
-    Attributes (after the run)
-    --------------------------
+    Attributes
+    ----------
     freqs : ndarray (n_f,)
+        Bin frequencies [Hz] of the estimate (the attributes below hold their values after the run).
     psd_sum : ndarray (n_channels, n_f)
         Sum over realisations of the per-realisation PSDs.
     count : int

@@ -8,7 +8,7 @@ import numpy as np
 
 from simulator.errors import InputError
 
-#: Upper limit on |eta| [m] accepted from a measured file: alignment defects are
+#: Upper limit on ``|eta|`` [m] accepted from a measured file: alignment defects are
 #: millimetres to centimetres; a column in mm read as m gives tens to thousands.
 MAX_PLAUSIBLE_ALIGNMENT_M = 0.1
 

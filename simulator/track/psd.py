@@ -13,14 +13,14 @@ Two readings of the same formula are in use, and a factor pi separates them
 
 Every PSD object carries its convention, and converts to the unambiguous forms:
 
-=====================================  ===========================  ===================
-quantity                               ``paper``                    ``one-sided``
-=====================================  ===========================  ===================
-one-sided per rad/m  [m^2/(rad/m)]     S / pi                       S
-one-sided per cycle/m [m^2/(cycle/m)]  2 S(2 pi n)                  2 pi S(2 pi n)
-time PSD G(omega), eq. (15) [m^2 s/rad] S(omega/V) / V              S(omega/V) / V
-one-sided per Hz (welch) [m^2/Hz]      2 G(2 pi f)                  2 pi G(2 pi f)
-=====================================  ===========================  ===================
+=======================================  ===========================  ===================
+quantity                                 ``paper``                    ``one-sided``
+=======================================  ===========================  ===================
+one-sided per rad/m  [m^2/(rad/m)]       S / pi                       S
+one-sided per cycle/m [m^2/(cycle/m)]    2 S(2 pi n)                  2 pi S(2 pi n)
+time PSD G(omega), eq. (15) [m^2 s/rad]  S(omega/V) / V               S(omega/V) / V
+one-sided per Hz (welch) [m^2/Hz]        2 G(2 pi f)                  2 pi G(2 pi f)
+=======================================  ===========================  ===================
 """
 
 from __future__ import annotations
@@ -149,7 +149,7 @@ class ShapingFilter:
     """A two-real-pole spatial shaping filter h(s) = g / ((s + p_1)(s + p_2)) driven by unit white noise.
 
     With w of one-sided PSD 1/pi per rad/m (E[w(x) w(x')] = delta(x - x')) the
-    output has the one-sided PSD |h(i Omega)|^2 / pi per rad/m.
+    output has the one-sided PSD ``|h(i Omega)|^2`` / pi per rad/m.
 
     Attributes
     ----------
@@ -212,8 +212,10 @@ class OREPSD(TrackPSD):
     def autocovariance(self, xi) -> np.ndarray:
         """Autocovariance R(xi) [m^2] in the PSD's convention, closed form.
 
-        R(xi) = int_0^inf S1(Omega) cos(Omega xi) dOmega
-              = (A_eff Oc^2 / (Oc^2 - Or^2)) (pi/2) [exp(-Or |xi|)/Or - exp(-Oc |xi|)/Oc].
+        ::
+
+            R(xi) = int_0^inf S1(Omega) cos(Omega xi) dOmega
+                  = (A_eff Oc^2 / (Oc^2 - Or^2)) (pi/2) [exp(-Or |xi|)/Or - exp(-Oc |xi|)/Oc].
         """
         xi = np.abs(np.asarray(xi, dtype=float))
         Oc, Or = self.Omega_c, self.Omega_r
@@ -225,7 +227,7 @@ class OREPSD(TrackPSD):
 
         w is unit-intensity white noise, E[w(x) w(x')] = delta(x - x'), whose
         one-sided PSD per rad/m is 1/pi; eta = h * w then has the one-sided PSD
-        |h|^2 / pi, which equals :meth:`one_sided_per_rad` when
+        ``|h|^2`` / pi, which equals :meth:`one_sided_per_rad` when
         g^2 = pi A Omega_c^2 / c (c = pi for ``paper``, 1 for ``one-sided``).
         """
         Oc, Or = self.Omega_c, self.Omega_r
@@ -365,7 +367,7 @@ class ScaledPSD(TrackPSD):
         return self.factor * np.asarray(self.base.autocovariance(xi))
 
     def shaping_filter(self) -> ShapingFilter | None:
-        """The base's filter with its gain times sqrt(factor) (|h|^2 scales as the PSD), or None."""
+        """The base's filter with its gain times sqrt(factor) (``|h|^2`` scales as the PSD), or None."""
         sf = self.base.shaping_filter()
         return None if sf is None else ShapingFilter(sf.poles, sf.gain * math.sqrt(self.factor))
 
