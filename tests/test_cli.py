@@ -190,3 +190,73 @@ def test_sweep_table_orders_outputs_as_predict_does(capsys):
     d = json.loads(capsys.readouterr().out)["rms_acceleration_m_s2"]
     row = lines[-2].split()
     assert [float(v) for v in row[4:7]] == pytest.approx([d["centre"], d["front"], d["rear"]], abs=5e-6)
+
+
+@pytest.fixture(scope="module")
+def smoke_run(tmp_path_factory):
+    path = tmp_path_factory.mktemp("run") / "r.h5"
+    assert main(["simulate", "smoke", "--store", "all", "--out", str(path), "--quiet"]) == 0
+    return path
+
+
+@pytest.mark.parametrize("argv", [
+    ["critical-speed"], ["modes"], ["parameters"], ["predict"], ["scenarios"], ["sweep", "smoke-sweep"],
+    ["simulate", "smoke"], ["validate", "RUN"], ["export", "RUN", "--time", "0:0.05"],
+    ["track", "--length", "2", "--dx", "0.1"], ["bifurcation", "--nonlinear", "--speeds", "200:210:10"],
+    ["assess", "smoke", "--duration", "12"],
+], ids=lambda a: a[0])
+def test_json_alone_prints_one_object_for_every_command(capsys, smoke_run, argv):
+    # issue 16: "--json works on its own wherever a result can be printed" (track and export refused it
+    # without --out); stdout must be exactly one JSON object, nothing else around it
+    argv = [str(smoke_run) if a == "RUN" else a for a in argv]
+    code, out, _ = run(capsys, *argv, "--json")
+    assert code == 0
+    assert isinstance(json.loads(out), dict)
+
+
+def test_track_and_export_json_alone_carry_the_values_a_file_would(capsys, tmp_path, smoke_run):
+    from simulator.io.runs import open_run
+
+    # track: the profiles printed equal those written to HDF5 with the same seed (same code path after
+    # synthesis, float64 both ways: exact)
+    code, out, _ = run(capsys, "track", "--length", "3", "--dx", "0.1", "--realisations", "2", "--json")
+    d = json.loads(out)
+    assert code == 0 and d["profiles"] == 2 and d["samples"] == 31 and d["units"]["eta_m"] == "m"
+    assert main(["track", "--length", "3", "--dx", "0.1", "--realisations", "2", "--out", str(tmp_path / "t.h5"),
+                 "--quiet"]) == 0
+    import h5py
+
+    with h5py.File(tmp_path / "t.h5") as f:
+        names = [k for k in f if isinstance(f[k], h5py.Dataset) and f[k].ndim == 2]
+        assert names, list(f)
+        np.testing.assert_array_equal(np.asarray(d["eta_m"]), f[names[0]][()])
+    np.testing.assert_allclose(d["x_m"], 0.1 * np.arange(31), rtol=0, atol=1e-15)
+    # export: every printed value is the stored one (repr of float64 round-trips exactly)
+    code, out, _ = run(capsys, "export", str(smoke_run), "--channels", "eta_front,frame_acceleration_rear",
+                       "--realisations", "1,3", "--time", "0:0.2", "--json")
+    d = json.loads(out)
+    assert code == 0 and d["realisations"] == [1, 3]
+    with open_run(smoke_run) as r:
+        n = len(d["time_s"])
+        assert d["time_s"][1] == pytest.approx(r.dt, rel=1e-15) and (n - 1) * r.dt < 0.2 <= n * r.dt
+        for c in ("eta_front", "frame_acceleration_rear"):
+            assert d["channels"][c]["unit"] == r.channels[c][1]
+            for j, k in enumerate((1, 3)):
+                np.testing.assert_array_equal(d["channels"][c]["values"][j], r.read(c, k, slice(0, n)))
+    # without --out or --json both still refuse, in one line naming the way out
+    for argv in (["track", "--length", "3"], ["export", str(smoke_run)]):
+        code, _, err = run(capsys, *argv)
+        assert code == 2 and "--json" in err and len(err.strip().splitlines()) == 1
+
+
+def test_assess_refuses_a_short_record_before_running(capsys, monkeypatch):
+    # the linear model's band is known beforehand: a record shorter than the filter edges is refused
+    # before any ensemble runs (it used to run 9 s first)
+    import simulator.engine.ensemble as ensemble
+
+    def no_run(*a, **k):
+        raise AssertionError("ran an ensemble")
+
+    monkeypatch.setattr(ensemble, "run_ensemble", no_run)
+    code, _, err = run(capsys, "assess", "smoke")
+    assert code == 2 and "shorter than the filter's edges" in err

@@ -306,6 +306,8 @@ def assess_speed(scenario, speed_m_s: float, methods=("simplified", "normal"), *
     if not linear:  # did each realisation hunt (and at what frequency)?
         detector = HuntingDetector.for_plan(plan)
         consumers.append(detector)
+    if linear:  # the band is the linear model's: a record too short is refused before the run
+        _record_geometry(hunting_frequency(s.vehicle, speed_m_s), keeper, plan, st, speed_m_s)
     result = run_ensemble(plan, consumers, threads=threads, progress=progress, interrupted=interrupted)
     dt = keeper.dt
     hunting = detector.summary(result.completed)["hunting"] if detector is not None else None
@@ -314,23 +316,8 @@ def assess_speed(scenario, speed_m_s: float, methods=("simplified", "normal"), *
         rows = hunting["hunted_realisations"]
         f0 = dominant_frequency(keeper.records[rows, 0, :], dt)
         source = f"measured: peak of the Welch PSD of {names[0]} over the {len(rows)} realisations that hunted"
-    band = BandPass.around(f0, st.half_width_hz, 1.0 / dt, st.order)
-    if band.f_hi > BAND_TOP_FRACTION * keeper.decimator.fs_out:
-        raise InputError(f"the band {band.f_lo:.3g}-{band.f_hi:.3g} Hz reaches the decimated records' anti-alias "
-                         f"filter (cut-off {keeper.decimator.CUTOFF * keeper.decimator.fs_out:.3g} Hz)")
-    aa_settle = _settling_time(keeper.decimator)
-    edge = band.settling_time_s + aa_settle
-    n_edge = int(math.ceil(edge / dt))
+    band, edge, n_edge, window_s, step_s, record_s = _record_geometry(f0, keeper, plan, st, speed_m_s)
     n = keeper.records.shape[-1]
-    if n - 2 * n_edge < 2:
-        raise InputError(f"the record of {plan.duration:.4g} s is shorter than the filter's edges 2 x {edge:.3g} s: "
-                         "raise simulation.duration_s")
-    window_s, step_s = st.window_m / speed_m_s, st.step_m / speed_m_s
-    record_s = (n - 2 * n_edge - 1) * dt
-    if window_s > record_s:
-        raise InputError(f"the window of {st.window_m:g} m ({window_s:.3g} s at {speed_m_s * 3.6:.4g} km/h) is longer "
-                         f"than the assessed record of {record_s:.3g} s ({plan.duration:g} s less the filter edges "
-                         f"2 x {edge:.3g} s): raise simulation.duration_s or lower assessment.window_m")
     gain = lambda f: band.power_gain(f) * keeper.decimator.power_gain(f)  # noqa: E731
     criteria = {}
     delay = keeper.decimator.group_delay_s(f0)
@@ -353,6 +340,32 @@ def assess_speed(scenario, speed_m_s: float, methods=("simplified", "normal"), *
         notes.append("nonlinear contact: no frequency-domain prediction (predicted_rms null)")
     return AssessmentPoint(speed_m_s, True, f0, source, (band.f_lo, band.f_hi), band.description, st, lim, criteria,
                            window_s * speed_m_s, step_s * speed_m_s, edge, record_s, hunting, notes)
+
+
+def _record_geometry(f0, keeper, plan, st, speed_m_s):
+    """The band around ``f0``, its edges and the sliding window on the decimated record; refused in one line
+    when the record is too short (checked before the run where ``f0`` is known beforehand)."""
+    from simulator.signals.bandpass import BandPass
+
+    dt = keeper.dt
+    band = BandPass.around(f0, st.half_width_hz, 1.0 / dt, st.order)
+    if band.f_hi > BAND_TOP_FRACTION * keeper.decimator.fs_out:
+        raise InputError(f"the band {band.f_lo:.3g}-{band.f_hi:.3g} Hz reaches the decimated records' anti-alias "
+                         f"filter (cut-off {keeper.decimator.CUTOFF * keeper.decimator.fs_out:.3g} Hz)")
+    aa_settle = _settling_time(keeper.decimator)
+    edge = band.settling_time_s + aa_settle
+    n_edge = int(math.ceil(edge / dt))
+    n = keeper.records.shape[-1]
+    if n - 2 * n_edge < 2:
+        raise InputError(f"the record of {plan.duration:.4g} s is shorter than the filter's edges 2 x {edge:.3g} s: "
+                         "raise simulation.duration_s")
+    window_s, step_s = st.window_m / speed_m_s, st.step_m / speed_m_s
+    record_s = (n - 2 * n_edge - 1) * dt
+    if window_s > record_s:
+        raise InputError(f"the window of {st.window_m:g} m ({window_s:.3g} s at {speed_m_s * 3.6:.4g} km/h) is longer "
+                         f"than the assessed record of {record_s:.3g} s ({plan.duration:g} s less the filter edges "
+                         f"2 x {edge:.3g} s): raise simulation.duration_s or lower assessment.window_m")
+    return band, edge, n_edge, window_s, step_s, record_s
 
 
 def _settling_time(decimator) -> float:

@@ -54,6 +54,15 @@ def scenario_from_args(args: argparse.Namespace):
     return s.with_overrides(direct) if direct else s
 
 
+def set_help(parser, option: str, text: str) -> None:
+    """Replace the help text of ``option`` (a shared option whose meaning a command refines)."""
+    for action in parser._actions:
+        if option in action.option_strings:
+            action.help = text
+            return
+    raise KeyError(option)
+
+
 def emit(args: argparse.Namespace, payload: dict, table: str) -> None:
     """Print the JSON payload (``--json``) or the human-readable table."""
     if args.json:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from simulator.cli.common import common_options
+from simulator.cli.common import common_options, set_help
 
 from simulator.signals.decimation import ATTENUATION_DB
 
@@ -13,6 +13,9 @@ def register(sub, name):
                    "optionally decimated")
     p.add_argument("run", metavar="RUN.h5", help="a run file written by bogie simulate --out")
     common_options(p, scenario=False, speed=False, track=False)
+    set_help(p, "--out", "write the selection to FILE.csv or FILE.h5 (a smaller run file)")
+    set_help(p, "--json", "print one JSON object: with --out, what was written; without, the selected "
+                          "histories themselves (time_s, and per channel its unit and one list per realisation)")
     p.add_argument("--channels", metavar="LIST",
                    help="comma-separated channels (default: every stored one): the run's outputs "
                         "(frame_acceleration_rear, ...; centre, front, rear name the frame accelerations), "
@@ -114,18 +117,18 @@ def run(args) -> int:
     from simulator.signals.decimation import Decimator
     from simulator.io.runs import open_run
 
-    if not args.out:
-        raise InputError("--out FILE.h5|FILE.csv is required")
-    out = Path(args.out)
-    kind = out.suffix.lower()
-    if kind not in (".csv", ".h5", ".hdf5"):
+    if not args.out and not args.json:
+        raise InputError("--out FILE.h5|FILE.csv is required (or --json to print the selection)")
+    out = Path(args.out) if args.out else None
+    kind = out.suffix.lower() if out is not None else "json"
+    if out is not None and kind not in (".csv", ".h5", ".hdf5"):
         raise InputError(f"--out {args.out!r}: expected a .csv or .h5 file name")
-    if out.exists() and not args.force:
+    if out is not None and out.exists() and not args.force:
         raise InputError(f"output {str(out)!r} exists; use --force to overwrite it")
     if isinstance(args.decimate, bool) or args.decimate < 1:
         raise InputError(f"--decimate {args.decimate!r} must be an integer >= 1")
     src = Path(args.run)
-    if out.resolve() == src.resolve():
+    if out is not None and out.resolve() == src.resolve():
         raise InputError(f"--out {args.out!r} is the run file itself")
 
     with open_run(src) as run_file:
@@ -168,6 +171,15 @@ def run(args) -> int:
                 x = run_file.read(channel, int(r), slice(rstart, k1 + tail))
                 yield j, dec(x, lead, n_out)
 
+        if kind == "json":  # --json alone: the selection itself on stdout
+            data = {c: {"unit": run_file.channels[c][1],
+                        "values": [[float(v) for v in y] for _, y in rows_of(c)]} for c in channels}
+            print(json.dumps({"source": str(src), "selection": selection, "decimation_filter": dec.description,
+                              "dt_s": dt * q, "realisations": [int(v) for v in realisation_index],
+                              "time_s": times.tolist(), "channels": data,
+                              "layout": "channels[NAME].values[j][k]: realisation realisations[j] at time_s[k]"},
+                             indent=2, allow_nan=True))
+            return 0
         if kind == ".csv":
             from simulator.io.tabular import write_csv
 

@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
-from simulator.cli.common import common_options, emit, scenario_from_args
+from simulator.cli.common import common_options, emit, scenario_from_args, set_help
 
 
 def register(sub, name):
     p = sub.add_parser(name, help="write synthetic or resampled alignment profiles (CSV or HDF5)")
     common_options(p, speed=False)
+    set_help(p, "--out", "write the profiles to FILE.csv or FILE.h5")
+    set_help(p, "--json", "print one JSON object: with --out, what was written; without, the profiles "
+                          "themselves (x_m, eta_m [m], one list per profile) and their metadata")
     p.add_argument("--length", type=float, default=1000.0, metavar="METRES", help="profile length [m] (default 1000)")
     p.add_argument("--dx", type=float, default=0.05, metavar="METRES", help="grid step [m] (default 0.05)")
     p.add_argument("--seed", type=int, metavar="N", help="root seed (default: simulation.seed)")
@@ -57,12 +60,13 @@ def run(args) -> int:
         raise InputError(f"--dx {args.dx!r} m must be > 0")
     if args.realisations < 1:
         raise InputError(f"--realisations {args.realisations} must be >= 1")
-    if not args.out:
-        raise InputError("--out FILE.csv|FILE.h5 is required (or --quality alone, which writes nothing)")
-    out = Path(args.out)
-    if out.suffix.lower() not in (".csv", ".h5", ".hdf5"):
+    if not args.out and not args.json:
+        raise InputError("--out FILE.csv|FILE.h5 is required (or --json to print the profiles, "
+                         "or --quality alone, which writes nothing)")
+    out = Path(args.out) if args.out else None
+    if out is not None and out.suffix.lower() not in (".csv", ".h5", ".hdf5"):
         raise InputError(f"--out {args.out!r}: expected a .csv or .h5 file name")
-    if out.exists() and not args.force:
+    if out is not None and out.exists() and not args.force:
         raise InputError(f"output {str(out)!r} exists; use --force to overwrite it")
     seed = s["simulation.seed"] if args.seed is None else args.seed
     method = args.method or s["track.method"]
@@ -98,6 +102,17 @@ def run(args) -> int:
     else:
         eta = np.concatenate(list(filter_profiles(psd, args.dx, n, realisation_seeds(seed, args.realisations))),
                              axis=0).T
+    if out is None:  # --json alone: the profiles on stdout
+        payload = dict(meta, x_m=x.tolist(), eta_m=eta.tolist(), profiles=int(eta.shape[0]), samples=n,
+                       units={"x_m": "m", "eta_m": "m"})
+        if args.quality:
+            payload.update(_quality(psd)[0])
+        emit(args, payload, "")
+        if args.plot:
+            from simulator.plotting import plot_track_psd
+
+            plot_track_psd(args.plot, eta, args.dx, psd, lam if method == "spectral" else None)
+        return 0
     if out.suffix.lower() == ".csv":
         from simulator.io.tabular import write_csv
 
@@ -113,10 +128,11 @@ def run(args) -> int:
 
         plot_track_psd(args.plot, eta, args.dx, psd, lam if method == "spectral" else None)
     written = (f"wrote {eta.shape[0]} profile(s) of {n} samples ({args.length:g} m, dx = {args.dx:g} m, "
-               f"{method}, {psd.name} {psd.level}, convention '{psd.convention}') to {out}")
-    if args.quality:
-        payload, lines = _quality(psd)
-        payload.update(out=str(out), profiles=int(eta.shape[0]))
+               f"{method}, {psd.name} {psd.level}, convention '{psd.convention}') to {out}"
+               + (f", and their PSD plot to {args.plot}" if args.plot else ""))
+    if args.quality or args.json:
+        payload, lines = _quality(psd) if args.quality else (dict(meta), [])
+        payload.update(out=str(out), profiles=int(eta.shape[0]), samples=n, plot=args.plot)
         emit(args, payload, "\n".join(lines + [written]))
     elif not args.quiet:
         print(written)
