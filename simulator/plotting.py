@@ -6,6 +6,8 @@ nothing here computes physics beyond what a plot needs to be read.
 
 from __future__ import annotations
 
+import functools
+import re
 from pathlib import Path
 
 import matplotlib
@@ -13,17 +15,77 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.transforms import offset_copy  # noqa: E402
+
+from simulator.io.files import FIGURE_FORMATS  # noqa: E402
+
+#: The one figure style (line styles and grey levels that survive greyscale, STIX mathtext, 300 dpi).
+STYLE = Path(__file__).parent / "data" / "bogie.mplstyle"
+#: Formats every figure is written in, chosen by the file's suffix.
+FORMATS = FIGURE_FORMATS
+#: Markers of successive data series (with the style's line styles: told apart without colour).
+MARKERS = ("o", "s", "^", "D", "v", "P")
+#: Horizontal spread [points] of the Monte-Carlo markers that share an abscissa.
+MC_SPREAD_PT = 4.0
+
+
+def styled(draw):
+    """Draw and save under :data:`STYLE` (text and save settings are read at both times)."""
+    @functools.wraps(draw)
+    def wrapper(*args, **kwargs):
+        with plt.style.context(STYLE):
+            return draw(*args, **kwargs)
+    return wrapper
 
 
 def _save(fig, path) -> Path:
     path = Path(path)
-    fig.savefig(path, dpi=120, bbox_inches="tight")
+    fmt = path.suffix.lower().lstrip(".")
+    if fmt not in FORMATS:  # the command line checks this before any work; here for the API
+        raise ValueError(f"figure {str(path)!r}: the suffix must be one of {', '.join('.' + f for f in FORMATS)}")
+    fig.savefig(path, format=fmt)
     plt.close(fig)
     return path
 
 
-def plot_track_psd(path, eta: np.ndarray, dx: float, psd, wavelength_band=None, nperseg: int | None = None) -> Path:
-    """Welch PSD of profiles (rows of ``eta``) over the target one-sided PSD per cycle/m."""
+# Plain-text symbols of the data's labels (kept plain there: JSON and tables show them) typeset here.
+_SYMBOLS = [(r"\bk_([xy])\b", r"$k_\1$"), (r"\bV_c\b", r"$V_c$"),
+            (r"\|H\|", r"$|H|$"), (r"(?<![\w$])V = ", r"$V$ = "), (r"speed V\b", r"speed $V$"),
+            (r"frequency f\b", r"frequency $f$"), (r"(\d?)V/\(4a\)", r"$\1V/(4a)$"),
+            (r"m/s\^2", r"m/s$^2$"), (r"\bnu = ", r"$\\nu$ = "), (r"\+-", r"$\\pm$")]
+
+
+def math_label(text: str) -> str:
+    """``text`` with its plain symbols (k_x, V_c, |H|, V/(4a), m/s^2, +-) as mathtext; text that
+    already holds mathtext (a ``$``) is left as it is."""
+    if "$" in text:
+        return text
+    for pattern, repl in _SYMBOLS:
+        text = re.sub(pattern, repl, text)
+    return text
+
+
+def _mark(ax, axis: str, value: float, label: str, j: int = 0, side: str = "right") -> None:
+    """A reference line (a frequency, a speed) with its symbol written beside it (``side`` of a vertical
+    line; ``j``-th such label, one line lower each)."""
+    line = ax.axvline if axis == "x" else ax.axhline
+    line(value, color="0.4", lw=0.8, ls=(0, (6, 2, 1, 2)), zorder=1)
+    if axis == "x":
+        ax.annotate(math_label(label), (value, 1.0), xycoords=("data", "axes fraction"),
+                    xytext=(3 if side == "right" else -3, -4 - 12 * j), textcoords="offset points",
+                    ha="left" if side == "right" else "right", va="top", fontsize=8, color="0.2")
+    else:
+        ax.annotate(math_label(label), (1.0, value), xycoords=("axes fraction", "data"), xytext=(-4, 3),
+                    textcoords="offset points", ha="right", va="bottom", fontsize=8, color="0.2")
+
+
+@styled
+def plot_track_psd(path, eta: np.ndarray, dx: float, psd, wavelength_band=None, nperseg: int | None = None,
+                   title: bool = False) -> Path:
+    """Welch PSD of profiles (rows of ``eta``) over the target one-sided PSD per cycle/m.
+
+    The spectrum and its convention head the legend; ``title`` also writes them above the axes.
+    """
     from simulator.signals.spectra import chi2_band, hann_edof, n_segments, welch
 
     eta = np.atleast_2d(eta)
@@ -37,21 +99,26 @@ def plot_track_psd(path, eta: np.ndarray, dx: float, psd, wavelength_band=None, 
     if wavelength_band is not None:
         lam_min, lam_max = wavelength_band
         target = np.where((nu_spatial >= 1 / lam_max) & (nu_spatial <= 1 / lam_min), target, np.nan)
-    fig, ax = plt.subplots(figsize=(7, 4.5))
-    ax.fill_between(nu_spatial[1:], lo * target[1:], hi * target[1:], color="0.75", label="99 % chi-square band")
-    ax.loglog(nu_spatial[1:], target[1:], "k", lw=1.0, label="target PSD")
-    ax.loglog(nu_spatial[1:], P[1:], "--", color="C0", lw=1.2, zorder=3,
+    fig, ax = plt.subplots()
+    ax.fill_between(nu_spatial[1:], lo * target[1:], hi * target[1:], color="0.82", lw=0,
+                    label="99 % chi-square band")
+    ax.loglog(nu_spatial[1:], target[1:], "-", color="0.0", lw=1.0, label="target PSD")
+    ax.loglog(nu_spatial[1:], P[1:], "--", color="0.35", lw=1.1, zorder=3,
               label=f"Welch estimate ({eta.shape[0]} profile(s))")
+    if wavelength_band is not None:
+        _mark(ax, "x", 1.0 / wavelength_band[1], "$1/\\lambda_{max}$")
+        _mark(ax, "x", 1.0 / wavelength_band[0], "$1/\\lambda_{min}$")
     # The useful range: down to 1e-3 of the target's smallest value in the band (the estimate's leakage
     # floor outside the band, down to 1e-27, would squash it).
     finite = target[1:][np.isfinite(target[1:]) & (target[1:] > 0)]
     if finite.size:
         ax.set_ylim(1e-3 * finite.min(), 10 * max(finite.max(), np.nanmax(P[1:])))
-    ax.set_xlabel("spatial frequency [cycle/m]")
+    ax.set_xlabel(r"spatial frequency $\nu$ [cycle/m]")
     ax.set_ylabel("one-sided PSD [m$^2$/(cycle/m)]")
-    ax.set_title(f"{psd.name} ({psd.level}), convention '{psd.convention}'")
-    ax.legend()
-    ax.grid(True, which="both", alpha=0.3)
+    words = f"{psd.name} ({psd.level}), convention '{psd.convention}'"
+    if title:
+        ax.set_title(words)
+    ax.legend(title=words, title_fontsize=7.5, loc="lower left")
     return _save(fig, path)
 
 
@@ -63,9 +130,11 @@ def _label(name: str) -> str:
     return POINT_LABELS.get(name.removeprefix("frame_acceleration_"), name)
 
 
-def plot_validation(directory, report) -> list[Path]:
-    """PNG plots of a validation report: each output's ensemble Welch PSD with its 99 %
-    chi-square band over the window-smoothed prediction, and the r.m.s. with error bars."""
+@styled
+def plot_validation(directory, report, fmt: str = "png", title: bool = False) -> list[Path]:
+    """Plots of a validation report (``psd.FMT``, ``rms.FMT``): each output's ensemble Welch PSD with its 99 %
+    chi-square band over the window-smoothed prediction, the validation band's edges marked; the r.m.s.
+    with error bars. The convention, ensemble size and degrees of freedom head the legend."""
     from simulator.signals.spectra import chi2_band
 
     out = Path(directory)
@@ -74,136 +143,161 @@ def plot_validation(directory, report) -> list[Path]:
     f = report.freqs
     sel = (f >= report.psd_band_hz[0]) & (f <= report.psd_band_hz[1])
     names = [c.name for c in report.channels] + [n for n, _ in report.inputs]
-    fig, axes = plt.subplots(len(names), 1, figsize=(8, 2.6 * len(names)), sharex=True)
+    fig, axes = plt.subplots(len(names), 1, figsize=(6.4, 1.9 * len(names) + 0.6), sharex=True)
+    axes = np.atleast_1d(axes)
+    words = (f"one-sided PSD per Hz, convention '{report.convention}', {report.realisations} realisations, "
+             f"$\\nu$ = {report.nu:.0f}")
     for ax, i, name in zip(axes, range(len(names)), names):
         ref = report.reference[i][sel]
         # band, then the reference, then the estimate on top, dashed: readable in greyscale too
-        ax.fill_between(f[sel], lo * ref, hi * ref, color="0.75", label="99 % chi-square band")
-        ax.semilogy(f[sel], ref, "k", lw=0.8, label="frequency domain (window-smoothed)")
-        ax.semilogy(f[sel], report.estimate[i][sel], "--", color="C0", lw=1.2, zorder=3,
+        ax.fill_between(f[sel], lo * ref, hi * ref, color="0.82", lw=0, label="99 % chi-square band")
+        ax.semilogy(f[sel], ref, "-", color="0.0", lw=0.9, label="frequency domain (window-smoothed)")
+        ax.semilogy(f[sel], report.estimate[i][sel], "--", color="0.35", lw=1.1, zorder=3,
                     label="ensemble Welch estimate")
+        for edge in report.band_hz:
+            if f[sel][0] < edge < f[sel][-1]:
+                ax.axvline(edge, color="0.4", lw=0.8, ls=(0, (6, 2, 1, 2)), zorder=1)
         unit = "(m/s$^2$)$^2$/Hz" if i < 3 else "m$^2$/Hz"
-        ax.set_ylabel(f"{_label(name)}\n[{unit}]")
-        ax.grid(True, which="both", alpha=0.3)
-    axes[0].legend(fontsize=8)
-    axes[0].set_title(f"one-sided PSD per Hz, convention '{report.convention}', {report.realisations} "
-                      f"realisations, nu = {report.nu:.0f}")
-    axes[-1].set_xlabel("frequency [Hz]")
-    paths = [_save(fig, out / "psd.png")]
-    fig, ax = plt.subplots(figsize=(6, 4))
+        ax.set_ylabel(f"{_label(name)}\n[{unit}]", fontsize=8)
+    axes[0].legend(fontsize=7, title=words, title_fontsize=7, loc="lower left")
+    if title:
+        axes[0].set_title(words)
+    axes[-1].set_xlabel("frequency $f$ [Hz] (dash-dot: the validation band's edges)")
+    fig.align_ylabels(axes)
+    paths = [_save(fig, out / f"psd.{fmt}")]
+    fig, ax = plt.subplots(figsize=(4.8, 3.4))
     x = np.arange(len(report.channels))
     ax.errorbar(x, [c.simulated for c in report.channels],
-                yerr=[c.rms_limit * c.standard_error for c in report.channels], fmt="o", capsize=4,
-                label="ensemble r.m.s. +- t SE")
-    ax.plot(x, [c.predicted for c in report.channels], "ks", mfc="none", label="eq. (18)")
+                yerr=[c.rms_limit * c.standard_error for c in report.channels], fmt="o", color="0.0", ms=5,
+                label="ensemble r.m.s. $\\pm\\, t$ SE")
+    ax.plot(x, [c.predicted for c in report.channels], "s", color="0.35", mfc="none", ms=8, label="eq. (18)")
     ax.set_xticks(x, [_label(c.name) for c in report.channels])
     ax.set_ylabel("r.m.s. lateral acceleration [m/s$^2$]")
-    ax.set_title(f"band {report.band_hz[0]:.3g}-{report.band_hz[1]:.3g} Hz, convention '{report.convention}'")
-    ax.legend()
-    ax.grid(True, alpha=0.3)
-    paths.append(_save(fig, out / "rms.png"))
+    words = f"band {report.band_hz[0]:.3g}-{report.band_hz[1]:.3g} Hz, convention '{report.convention}'"
+    if title:
+        ax.set_title(words)
+    ax.legend(title=words, title_fontsize=7)
+    ax.margins(x=0.2)
+    paths.append(_save(fig, out / f"rms.{fmt}"))
     return paths
 
 
-def plot_speed_validation(directory, rows, scenario) -> Path:
-    """Fig. 6 with Monte-Carlo points: r.m.s. against speed, frequency-domain curves."""
+@styled
+def plot_speed_validation(directory, rows, scenario, fmt: str = "png", title: bool = False) -> Path:
+    """Fig. 6 with Monte-Carlo points (``speed_sweep.FMT``): r.m.s. against speed, frequency-domain curves,
+    the Monte-Carlo markers of the three points spread apart at each speed."""
     out = Path(directory)
     out.mkdir(parents=True, exist_ok=True)
-    fig, ax = plt.subplots(figsize=(7, 4.5))
+    fig, ax = plt.subplots()
     v = np.array([r["speed_km_h"] for r in rows])
     for k, name in enumerate(("centre", "front", "rear")):
         sim = np.array([r["rms_acceleration_m_s2"][name]["simulated"] for r in rows])
         se = np.array([r["rms_acceleration_m_s2"][name]["standard_error"] for r in rows])
         pred = np.array([r["rms_acceleration_m_s2"][name]["predicted"] for r in rows])
-        line, = ax.plot(v, pred, "-", label=f"{POINT_LABELS[name]} (frequency domain)")
-        ax.errorbar(v, sim, yerr=3 * se, fmt="o", color=line.get_color(), capsize=3,
-                    label=f"{POINT_LABELS[name]} (Monte Carlo, +-3 SE)")
-    ax.set_xlabel("speed [km/h]")
+        line, = ax.plot(v, pred, label=f"{POINT_LABELS[name]} (frequency domain)")
+        shift = offset_copy(ax.transData, fig=fig, x=(k - 1) * MC_SPREAD_PT, units="points")
+        ax.errorbar(v, sim, yerr=3 * se, fmt=MARKERS[k], ls="none", color=line.get_color(),
+                    mfc="white" if k else line.get_color(), transform=shift,
+                    label=f"{POINT_LABELS[name]} (Monte Carlo, $\\pm$3 SE)")
+    ax.set_xlabel("speed $V$ [km/h]")
     ax.set_ylabel("r.m.s. lateral acceleration [m/s$^2$]")
-    ax.set_title(f"convention '{scenario['track.convention']}', {scenario['track.level']} irregularity")
-    ax.legend(fontsize=7)
-    ax.grid(True, alpha=0.3)
-    return _save(fig, out / "speed_sweep.png")
+    words = f"convention '{scenario['track.convention']}', {scenario['track.level']} irregularity"
+    if title:
+        ax.set_title(words)
+    ax.legend(title=words, title_fontsize=7, fontsize=7)
+    return _save(fig, out / f"speed_sweep.{fmt}")
 
 
 # --------------------------------------------------------------------------- the paper's figures
 
 
-def plot_figure_data(path, data) -> Path:
-    """Draw a :class:`simulator.analysis.figures.FigureData`: its curves, and its Monte-Carlo markers
-    with error bars (``monte_carlo``: label -> (x, y, standard error), drawn +- 2 SE)."""
+@styled
+def plot_figure_data(path, data, title: bool = False) -> Path:
+    """Draw a :class:`simulator.analysis.figures.FigureData`: its curves (line style, grey level and a few
+    markers tell them apart), its reference marks, and its Monte-Carlo markers with error bars
+    (``monte_carlo``: label -> (x, y, standard error), drawn +- 2 SE), the markers of the series that
+    share an abscissa spread a few points apart. ``title``: also the data's title and caption."""
     from simulator.analysis.figures import MC_ERROR_BAR_SE
 
-    fig, ax = plt.subplots(figsize=(7, 4.6))
-    colours = {}
-    for label, y in data.curves.items():
-        line, = ax.plot(np.asarray(data.x) * data.x_scale, np.asarray(y) * data.y_scale, "-", lw=1.3,
-                        label=label)
-        colours[label] = line.get_color()
-    for label, (x, y, se) in data.monte_carlo.items():
-        base = label.split(" (Monte Carlo")[0]
+    fig, ax = plt.subplots()
+    styles = {}
+    for j, (label, y) in enumerate(data.curves.items()):
+        x = np.asarray(data.x) * data.x_scale
+        line, = ax.plot(x, np.asarray(y) * data.y_scale, marker=MARKERS[j % len(MARKERS)], ms=3.5,
+                        markevery=max(1, len(x) // 9), mfc="white", label=math_label(label))
+        styles[label] = (line.get_color(), MARKERS[j % len(MARKERS)])
+    n_mc = len(data.monte_carlo)
+    for j, (label, (x, y, se)) in enumerate(data.monte_carlo.items()):
+        colour, marker = styles.get(label.split(" (Monte Carlo")[0], ("0.0", MARKERS[j % len(MARKERS)]))
+        shift = offset_copy(ax.transData, fig=fig, x=(j - (n_mc - 1) / 2) * MC_SPREAD_PT, units="points")
         ax.errorbar(np.asarray(x) * data.x_scale, np.asarray(y) * data.y_scale,
-                    yerr=MC_ERROR_BAR_SE * np.asarray(se) * data.y_scale, fmt="o", ms=4, capsize=3,
-                    color=colours.get(base), label=label)
+                    yerr=MC_ERROR_BAR_SE * np.asarray(se) * data.y_scale, fmt=marker, ls="none", ms=4.5,
+                    color=colour, mfc=colour, mec="0.0", mew=0.6, transform=shift, zorder=4,
+                    label=math_label(label))
     if data.x_log:
         ax.set_xscale("log")
     if data.y_log:
         ax.set_yscale("log")
-    ax.set_xlabel(data.x_label)
-    ax.set_ylabel(data.y_label)
-    ax.set_title(data.title, fontsize=10)
-    ax.legend(fontsize=7)
-    ax.grid(True, which="both", alpha=0.3)
-    if data.caption:
-        fig.text(0.01, -0.02, data.caption, fontsize=7, ha="left", va="top", wrap=True)
+    x_all = np.asarray(data.x, dtype=float) * data.x_scale
+    for j, (axis, value, label, unit) in enumerate(data.marks):
+        v = value * (data.x_scale if axis == "x" else data.y_scale)
+        # the label inside the axes: left of a line in the right part of the range
+        side = "left" if axis == "x" and v > 0.5 * (x_all.min() + x_all.max()) else "right"
+        _mark(ax, axis, v, f"{label} = {v:.4g} {unit}", j, side)
+    ax.set_xlabel(math_label(data.x_label))
+    ax.set_ylabel(math_label(data.y_label))
+    if title:
+        ax.set_title(data.title)
+        if data.caption:
+            fig.text(0.01, -0.02, data.caption, fontsize=7, ha="left", va="top", wrap=True)
+    ax.legend(title=math_label(data.context) or None, title_fontsize=7, fontsize=7)
     return _save(fig, path)
 
 
-def plot_root_locus(path, data) -> Path:
-    """Draw a :class:`simulator.analysis.figures.RootLocusData`: the eigenvalues coloured by speed (left),
+@styled
+def plot_root_locus(path, data, title: bool = False) -> Path:
+    """Draw a :class:`simulator.analysis.figures.RootLocusData`: the eigenvalues shaded by speed (left),
     the hunting mode's real part against speed with V_c marked (right)."""
     kmh = data.speeds * 3.6
-    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11, 4.6))
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(9.0, 3.8))
     lam = data.eigenvalues
     upper = lam.imag >= 0
     vv = np.broadcast_to(kmh[:, None], lam.shape)
-    sc = ax.scatter(lam.real[upper], lam.imag[upper] / (2 * np.pi), c=vv[upper], s=4, cmap="viridis",
+    sc = ax.scatter(lam.real[upper], lam.imag[upper] / (2 * np.pi), c=vv[upper], s=3, cmap="viridis",
                     label="eigenvalues")
-    fig.colorbar(sc, ax=ax, label="speed [km/h]")
-    ax.plot(data.hunting.real, data.hunting.imag / (2 * np.pi), "r-", lw=1.5, label="hunting mode")
-    ax.axvline(0.0, color="k", lw=0.8)
+    fig.colorbar(sc, ax=ax, label="speed $V$ [km/h]")
+    ax.plot(data.hunting.real, data.hunting.imag / (2 * np.pi), "-", color="0.0", lw=1.6, label="hunting mode")
+    ax.axvline(0.0, color="0.0", lw=0.8, ls="-")
     ax.set_xlabel("Re $\\lambda$ [1/s]")
-    ax.set_ylabel("Im $\\lambda$ / 2$\\pi$ [Hz]")
+    ax.set_ylabel("Im $\\lambda\\,/\\,2\\pi$ [Hz]")
     # The hunting mode lives near the imaginary axis: show the slow, low-frequency modes.
     ax.set_xlim(-20.0, max(2.0, 1.2 * np.nanmax(data.hunting.real)))
     ax.set_ylim(0.0, 18.0)
     ax.legend(fontsize=7, loc="upper left")
-    ax.grid(True, alpha=0.3)
-    ax2.plot(kmh, data.hunting.real, "r-", label="hunting mode Re $\\lambda$")
-    ax2.plot(kmh, lam.real.max(axis=1), "k:", lw=1, label="max Re $\\lambda$ (all modes)")
-    ax2.axhline(0.0, color="k", lw=0.8)
+    ax2.plot(kmh, data.hunting.real, "-", color="0.0", label="hunting mode, Re $\\lambda$")
+    ax2.plot(kmh, lam.real.max(axis=1), ":", color="0.35", lw=1.2, label="largest Re $\\lambda$ of all modes")
+    ax2.axhline(0.0, color="0.0", lw=0.8, ls="-")
     if np.isfinite(data.critical_speed):
         vc = data.critical_speed * 3.6
-        ax2.axvline(vc, color="r", ls="--", lw=0.8)
-        ax2.annotate(f"V_c = {vc:.1f} km/h\n({data.hunting_frequency_hz:.2f} Hz)", (vc, 0.0),
-                     xytext=(-110, 30), textcoords="offset points", arrowprops={"arrowstyle": "->"},
-                     fontsize=8)
+        _mark(ax2, "x", vc, f"$V_c$ = {vc:.1f} km/h ({data.hunting_frequency_hz:.2f} Hz)", side="left")
         i = int(np.nanargmin(np.abs(kmh - vc)))
-        ax.plot(data.hunting.real[i], data.hunting.imag[i] / (2 * np.pi), "r*", ms=10)
-        ax.annotate(f"V_c = {vc:.1f} km/h", (data.hunting.real[i], data.hunting.imag[i] / (2 * np.pi)),
-                    xytext=(-90, 20), textcoords="offset points", fontsize=8, color="r")
-    ax2.set_xlabel("speed V [km/h]")
+        ax.plot(data.hunting.real[i], data.hunting.imag[i] / (2 * np.pi), "*", color="0.0", ms=9)
+        ax.annotate(f"$V_c$ = {vc:.1f} km/h", (data.hunting.real[i], data.hunting.imag[i] / (2 * np.pi)),
+                    xytext=(-80, 14), textcoords="offset points", fontsize=8)
+    ax2.set_xlabel("speed $V$ [km/h]")
     ax2.set_ylabel("Re $\\lambda$ [1/s]")
-    ax2.legend(fontsize=7)
-    ax2.grid(True, alpha=0.3)
-    fig.suptitle(data.title, fontsize=10)
-    if data.caption:
-        fig.text(0.01, -0.02, data.caption, fontsize=7, ha="left", va="top")
+    ax2.legend(fontsize=7, loc="lower left")
+    if title:
+        fig.suptitle(data.title)
+        if data.caption:
+            fig.text(0.01, -0.02, data.caption, fontsize=7, ha="left", va="top")
+    fig.tight_layout()
     return _save(fig, path)
 
 
-def plot_paper_figures(directory, figures: dict, fmt: str = "png") -> list[Path]:
-    """Draw every figure of :func:`simulator.analysis.figures.paper_figures` into ``directory`` as KEY.FMT."""
+def plot_paper_figures(directory, figures: dict, fmt: str = "png", title: bool = False) -> list[Path]:
+    """Draw every figure of :func:`simulator.analysis.figures.paper_figures` into ``directory`` as KEY.FMT
+    (``fmt`` one of :data:`FORMATS`; ``title``: with the titles and captions)."""
     from simulator.analysis.figures import RootLocusData
 
     out = Path(directory)
@@ -211,10 +305,11 @@ def plot_paper_figures(directory, figures: dict, fmt: str = "png") -> list[Path]
     paths = []
     for key, data in figures.items():
         draw = plot_root_locus if isinstance(data, RootLocusData) else plot_figure_data
-        paths.append(draw(out / f"{key}.{fmt}", data))
+        paths.append(draw(out / f"{key}.{fmt}", data, title=title))
     return paths
 
 
+@styled
 def plot_bifurcation(path, diagram: dict) -> Path:
     """Amplitude of the front wheelset against speed, both branches, both critical speeds marked.
 
@@ -255,6 +350,7 @@ def plot_bifurcation(path, diagram: dict) -> Path:
     return _save(fig, path)
 
 
+@styled
 def plot_hunting_probability(path, speeds_km_h, fraction, ci95, vc_linear_km_h, vc_nonlinear_km_h, label: str,
                              series=None) -> Path:
     """The fraction of realisations that hunted against speed, with 95 % Wilson intervals and the critical speeds.
@@ -283,6 +379,7 @@ def plot_hunting_probability(path, speeds_km_h, fraction, ci95, vc_linear_km_h, 
     return _save(fig, path)
 
 
+@styled
 def plot_assessment(path, results) -> Path:
     """The running-stability criteria against speed: values, limit, exceedance fraction.
 

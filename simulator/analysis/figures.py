@@ -75,6 +75,13 @@ class FigureData:
         PSD convention of the ordinate (None when no PSD enters).
     monte_carlo : dict of str -> (x, y, standard_error)
         Monte-Carlo markers, SI (empty without ``add_monte_carlo``).
+    marks : list of (axis, value, label, unit)
+        Reference lines: ``axis`` ``"x"`` or ``"y"``, ``value`` SI (a frequency [Hz], a speed [m/s]),
+        ``label`` plain text (e.g. the geometric-filter frequency V/(4a), the critical speed V_c),
+        ``unit`` the display unit of ``value`` times the axis scale.
+    context : str
+        What the curves depend on besides the axes (the track spectrum, level and PSD
+        convention), shown in the legend so that a figure without its title still names it.
     """
 
     key: str
@@ -90,6 +97,8 @@ class FigureData:
     caption: str = ""
     convention: str | None = None
     monte_carlo: dict = dataclasses.field(default_factory=dict)
+    marks: list = dataclasses.field(default_factory=list)
+    context: str = ""
 
 
 @dataclasses.dataclass
@@ -163,10 +172,15 @@ def _response_figure(scenario, f, speed_km_h, key, title, y_log) -> FigureData:
     f = np.asarray(f, dtype=float)
     H = np.abs(frequency_response(scenario.vehicle, speed_km_h / 3.6, f).points)
     curves = {POINT_LABELS[n]: H[:, i] for i, n in enumerate(POINTS)}
+    # the geometric filter: the in-phase part of the input vanishes at (2n+1) V/(4a) (docs/model.md,
+    # section 5, "Geometric filter"; the response minima lie near, not on, these)
+    f_geo = speed_km_h / 3.6 / (4.0 * scenario.vehicle.a)
+    marks = [("x", (2 * n + 1) * f_geo, "V/(4a)" if n == 0 else f"{2 * n + 1}V/(4a)", "Hz")
+             for n in range(int(f.max() / f_geo) + 1) if f.min() <= (2 * n + 1) * f_geo <= f.max()]
     return FigureData(key, f"{title} at {speed_km_h:g} km/h", f, curves, "frequency f [Hz]",
                       "|H| of the lateral displacement [m/m]", y_log=y_log,
                       caption="modulus of eq. (24) per unit alignment amplitude (independent of the PSD "
-                              "convention)")
+                              "convention)", marks=marks, context=f"V = {speed_km_h:g} km/h")
 
 
 def fig4_frequency_response(scenario, f=FIG4_F_HZ, speed_km_h=RESPONSE_SPEED_KM_H) -> FigureData:
@@ -208,7 +222,8 @@ def fig6_rms_vs_speed(scenario, speeds_km_h=FIG6_SPEEDS_KM_H) -> FigureData:
         "fig06_rms_vs_speed", f"Fig. 6: bogie acceleration against speed\n{_psd_words(scenario)}", V, curves,
         "speed V [km/h]", "r.m.s. lateral acceleration [m/s$^2$]", 3.6, 1.0,
         caption=f"eq. (18) over {band[0]:g}-{band[1]:g} Hz; {_psd_words(scenario)}",
-        convention=psd.convention)
+        convention=psd.convention, marks=[("x", vc, "V_c", "km/h")] if math.isfinite(vc) else [],
+        context=_psd_words(scenario))
 
 
 # --------------------------------------------------------------------------- Figs. 7-12
@@ -271,7 +286,7 @@ def fig7_9_rms_vs_kx(scenario, k_y: float, speed_km_h: float = 200.0, k_x=KX_SWE
         "longitudinal primary stiffness k_x [MN/m]", "r.m.s. lateral acceleration [m/s$^2$]", 1e-6, 1.0,
         caption=f"eq. (18) over {_band(scenario)[0]:g}-{_band(scenario)[1]:g} Hz; NaN (gap) where "
                 f"{speed_km_h:g} km/h is above the critical speed; {_psd_words(scenario)}",
-        convention=grid.convention)
+        convention=grid.convention, context=f"V = {speed_km_h:g} km/h, {ky_label(k_y)}; {_psd_words(scenario)}")
 
 
 def fig10_12_rear_vs_kx(scenario, k_y: float, speeds_km_h=FIG10_SPEEDS_KM_H, k_x=KX_SWEEP_N_M,
@@ -292,7 +307,7 @@ def fig10_12_rear_vs_kx(scenario, k_y: float, speeds_km_h=FIG10_SPEEDS_KM_H, k_x
         grid.k_x, curves, "longitudinal primary stiffness k_x [MN/m]",
         f"r.m.s. lateral acceleration {POINT_LABELS['rear']} [m/s$^2$]", 1e-6, 1.0,
         caption=f"eq. (18) over {_band(scenario)[0]:g}-{_band(scenario)[1]:g} Hz; {_psd_words(scenario)}",
-        convention=grid.convention)
+        convention=grid.convention, context=f"{ky_label(k_y)}; {_psd_words(scenario)}")
 
 
 # --------------------------------------------------------------------------- root locus

@@ -9,7 +9,11 @@ def register(sub, name):
     p = sub.add_parser(name, help="reproduce Figs. 3-12 of the paper and a root locus (image files)")
     common_options(p, speed=False, out=False)
     p.add_argument("--out", metavar="DIR", default="figures", help="directory for the images (default: figures)")
-    p.add_argument("--format", choices=("png", "pdf"), default="png", help="image format (default png)")
+    p.add_argument("--format", choices=("png", "pdf", "svg"), default="png",
+                   help="image format (default png, 300 dpi; pdf and svg are vector)")
+    p.add_argument("--titles", action="store_true",
+                   help="draw each figure's title and caption into the image (default: none, for a paper's "
+                        "own captions; the track spectrum and PSD convention head the legend either way)")
     p.add_argument("--monte-carlo", action="store_true",
                    help="add Monte-Carlo markers with +-2 SE error bars to Figs. 6-12 (short ensembles, "
                         "common random numbers within each sweep)")
@@ -69,7 +73,7 @@ def run(args) -> int:
     t_mc = time.perf_counter() - t0 - t_freq
     from simulator.plotting import plot_paper_figures
 
-    paths = plot_paper_figures(args.out, figs, args.format)
+    paths = plot_paper_figures(args.out, figs, args.format, title=args.titles)
     wall = time.perf_counter() - t0
     psd = s.psd()
     payload = {"out": str(args.out), "files": [str(p) for p in paths], "convention": psd.convention,

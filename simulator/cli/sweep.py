@@ -20,7 +20,7 @@ def register(sub, name):
     p.add_argument("--out", metavar="SWEEP.h5", help="write the sweep file (format bogie-hunting-sweep)")
     p.add_argument("--resume", action="store_true", help="with --out: complete an interrupted SWEEP.h5.partial")
     p.add_argument("--force", action="store_true", help="with --out: overwrite an existing file")
-    p.add_argument("--plot", metavar="FILE.png",
+    p.add_argument("--plot", metavar="FILE.png|pdf|svg",
                    help="with --monte-carlo and a nonlinear contact over a speed axis: the probability of hunting "
                         "against speed, with the linear and the nonlinear critical speed (a bifurcation run)")
     try:  # the Dask options (--scheduler, --local-cluster), when the distributed backend is present
@@ -199,9 +199,9 @@ def run(args) -> int:
         if not args.monte_carlo or s.contact.is_linear or not any(a.key == "speed_km_h" for a in axes):
             raise InputError("--plot draws the probability of hunting: it needs --monte-carlo, a nonlinear contact "
                              "(--nonlinear) and a speed_km_h axis in [sweep]")
-        from simulator.io.files import check_output_path
+        from simulator.io.files import check_figure_path
 
-        check_output_path(args.plot, force=args.force, what="figure")
+        check_figure_path(args.plot, force=args.force, what="--plot")
     writer = None
     mc_done = None
     if args.out:

@@ -16,7 +16,8 @@ def register(sub, name):
     p.add_argument("--seed", type=int, metavar="N", help="root seed (default: simulation.seed)")
     p.add_argument("--realisations", type=int, default=1, metavar="N", help="number of profiles (default 1)")
     p.add_argument("--method", choices=("spectral", "filter"), help="synthesis method (default: track.method)")
-    p.add_argument("--plot", metavar="FILE.png", help="also plot the Welch PSD over the target PSD")
+    p.add_argument("--plot", metavar="FILE.png|pdf|svg",
+                   help="also plot the Welch PSD over the target PSD (the suffix chooses the format)")
     p.add_argument("--force", action="store_true", help="overwrite an existing output")
     p.add_argument("--allow-large", action="store_true",
                    help="synthesise even when the estimate exceeds the memory available")
@@ -68,6 +69,10 @@ def run(args) -> int:
         raise InputError(f"--out {args.out!r}: expected a .csv or .h5 file name")
     if out is not None and out.exists() and not args.force:
         raise InputError(f"output {str(out)!r} exists; use --force to overwrite it")
+    if args.plot:
+        from simulator.io.files import check_figure_path
+
+        check_figure_path(args.plot, force=args.force, what="--plot")
     seed = s["simulation.seed"] if args.seed is None else args.seed
     method = args.method or s["track.method"]
     n_float = args.length / args.dx + 1

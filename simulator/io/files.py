@@ -57,6 +57,19 @@ def check_output_path(path: str | Path, *, force: bool = False, what: str = "out
     return path
 
 
+#: Figure formats (:mod:`simulator.plotting` writes each by the file's suffix).
+FIGURE_FORMATS = ("png", "pdf", "svg")
+
+
+def check_figure_path(path: str | Path, *, force: bool = False, what: str = "figure") -> Path:
+    """:func:`check_output_path` for a figure, whose suffix must name one of :data:`FIGURE_FORMATS`."""
+    path = Path(path)
+    if path.suffix.lower().lstrip(".") not in FIGURE_FORMATS:
+        raise InputError(f"{what} {str(path)!r}: the file name must end in "
+                         f"{', '.join('.' + f for f in FIGURE_FORMATS)} (the suffix chooses the format)")
+    return check_output_path(path, force=force, what=what)
+
+
 def check_output_dir(path: str | Path, what: str = "--out") -> Path:
     """A directory to write several files into: refused when it exists as something else.
 
