@@ -4,7 +4,7 @@ The linear 6-DOF model of *On the bogie hunting in a track with random
 irregularities* (Y32 bogie, ORE B176 alignment; ``docs/model.md``): stability,
 the frequency-domain solution of any output, random track synthesis and a
 time-domain ensemble engine. SI units throughout. See ``docs/architecture.md``
-for the layers and ``docs/api.md`` for the functions.
+for the layers; the API reference is built from these docstrings by Sphinx (``docs/``).
 
 ``import simulator`` stays light: every name below but the first few is
 imported from its module on first use, so numba, h5py, matplotlib and scipy
