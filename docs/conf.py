@@ -47,7 +47,8 @@ html_title = f"bogie-hunting {release}"
 
 # autodoc writes a module constant's value into its heading (``FIG3_KX_N_M = array([1.0e6, ...])``,
 # the scenario SCHEMA, the OUTPUTS table). A value longer than this is dropped from the heading (the
-# constant's doc comment says what it holds); short ones (``BLOCK_REALISATIONS = 128``) stay.
+# constant's doc comment says what it holds); short ones (``BLOCK_REALISATIONS = 128``) stay. A path
+# (``plotting.STYLE``) is dropped too: its value is where the build machine keeps the package.
 MAX_VALUE_CHARS = 60
 
 
@@ -59,7 +60,7 @@ def _drop_long_values(app, doctree):
             continue
         for ann in list(sig.findall(addnodes.desc_annotation)):
             text = ann.astext().strip()
-            if text.startswith("=") and len(text) > MAX_VALUE_CHARS + 2:
+            if text.startswith("=") and (len(text) > MAX_VALUE_CHARS + 2 or "Path(" in text):
                 ann.parent.remove(ann)
 
 
