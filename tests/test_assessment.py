@@ -207,7 +207,7 @@ def _cli(*argv):
     return code, out.getvalue(), err.getvalue()
 
 
-def test_assess_json_and_file(tmp_path):
+def test_assess_json_and_file(tmp_path, drawn):
     import h5py
 
     out = tmp_path / "a.h5"
@@ -231,7 +231,11 @@ def test_assess_json_and_file(tmp_path):
                                    rtol=1e-12)
         assert "guiding_force" not in f["point_002"]
         assert np.isnan(f["guiding_force/exceedance_fraction"][2])
-    assert (tmp_path / "a.png").stat().st_size > 10_000
+    # the plot drew the stable speeds' statistics: the guiding force's 99th percentile in kN
+    assert (tmp_path / "a.png").read_bytes()[:4] == b"\x89PNG"
+    p99 = np.array([p150["guiding_force"]["p99_max_sliding_rms"], p210["guiding_force"]["p99_max_sliding_rms"]])
+    assert any(np.array_equal(x, [150.0, 210.0]) and np.allclose(y, p99 / 1e3, rtol=1e-12)
+               for x, y in drawn["a.png"]), drawn["a.png"]
 
 
 @pytest.mark.parametrize("argv, fragment", [

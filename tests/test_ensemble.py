@@ -152,7 +152,11 @@ def test_filter_track_uses_welch_band_statistics():
     r = run_ensemble(plan)
     z = (r.rms - r.expected) / r.standard_error
     assert np.all(np.abs(z) < 3.2), z
-    assert np.all(np.abs(r.expected / r.predicted - 1) < 0.02)  # Welch leakage + step: 2 %
+    # The expectation (Welch band integral of the discrete scheme) against eq. (18): the step rule
+    # bounds the scheme's PSD error by 1e-3, so 5e-4 in r.m.s.; the Hann window's leakage into and
+    # out of the band is second order in the bin width (0.125 Hz against the 0.4 Hz wide peak) and
+    # is inside what remains: measured 1.9e-5, 6.4e-5, 8.6e-5 (centre, front, rear). It was 2 %.
+    assert np.all(np.abs(r.expected / r.predicted - 1) < 5e-4)
 
 
 def test_unstable_speed_refused_unless_asked():

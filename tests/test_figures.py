@@ -95,7 +95,7 @@ def test_root_locus_hunting_mode_crosses_at_vc(s):
     assert np.all(d.hunting.imag > 0)
 
 
-def test_bogie_figures_writes_every_file(tmp_path, capsys):
+def test_bogie_figures_writes_every_file(tmp_path, capsys, drawn):
     out = tmp_path / "figs"
     code = main(["figures", "--out", str(out), "--points", "4", "--json"])
     d = json.loads(capsys.readouterr().out)
@@ -104,7 +104,9 @@ def test_bogie_figures_writes_every_file(tmp_path, capsys):
     assert len(names) == 11 and "root_locus.png" in names
     assert [n[:5] for n in names[:10]] == [f"fig{k:02d}" for k in range(3, 13)]
     for p in out.iterdir():
-        assert p.stat().st_size > 5000 and p.read_bytes()[:4] == b"\x89PNG"
+        assert p.read_bytes()[:4] == b"\x89PNG"
+        # every figure drew data: a line of --points 4 finite values at least (a blank axes has none)
+        assert any(np.isfinite(y).sum() >= 4 for _, y in drawn[p.name]), p.name
 
 
 @pytest.mark.slow  # ~15-30 s: 14 Monte-Carlo points; the fast suite covers the markers below
@@ -118,7 +120,7 @@ def test_bogie_figures_monte_carlo_tiny(tmp_path, capsys):
     assert len(files) == 11 and all(p.suffix == ".pdf" and p.read_bytes()[:4] == b"%PDF" for p in files)
 
 
-def test_monte_carlo_markers_come_from_the_sweeps(s, tmp_path):
+def test_monte_carlo_markers_come_from_the_sweeps(s, tmp_path, drawn):
     mc = figures.monte_carlo_scenario(s, 2, 1.0, seed=5).with_overrides(
         {"simulation.warm_up_s": 0.5, "simulation.dt_s": 0.002})
     r1, r2 = figures.monte_carlo_sweeps(mc, speeds_km_h=(150.0,), k_x=(20e6, 50e6), k_y=(7e6,),
@@ -134,7 +136,14 @@ def test_monte_carlo_markers_come_from_the_sweeps(s, tmp_path):
     assert np.all(se > 0)
     from simulator.plotting import plot_figure_data
 
-    assert plot_figure_data(tmp_path / "f.png", figs["fig08"]).stat().st_size > 5000
+    d = figs["fig08"]
+    assert plot_figure_data(tmp_path / "f.png", d).exists()
+    # the drawn lines are the data in the axis units: every curve, and the markers (centre of each bar)
+    lines = drawn["f.png"]
+    expected = [(np.asarray(d.x) * d.x_scale, np.asarray(y) * d.y_scale) for y in d.curves.values()]
+    expected += [(np.asarray(x) * d.x_scale, np.asarray(y) * d.y_scale) for x, y, _ in d.monte_carlo.values()]
+    for ex, ey in expected:
+        assert any(x.shape == ex.shape and np.array_equal(x, ex) and np.array_equal(y, ey) for x, y in lines)
 
 
 def test_figures_axes_match_the_shipped_scenarios(scenarios_dir):

@@ -3,7 +3,6 @@ import math
 import numpy as np
 import pytest
 import scipy.linalg
-from scipy import signal
 from scipy.integrate import quad
 
 from simulator import Y32
@@ -40,41 +39,50 @@ def test_response_minimum_near_the_geometric_filter():
     assert np.all(np.abs(fmin - 10.85) / 10.85 < 0.10)
 
 
-def _state_space_reference(f, via_zpk):
+def _state_space_reference(f):
     ss = state_space(Y32, V200)
     w = 2 * np.pi * f
     Cd = np.hstack([output_matrix(Y32), np.zeros((3, 6))])
     H = np.zeros((f.size, 3), complex)
     for j, sign in enumerate((1.0, -1.0)):
-        if via_zpk:
-            for i in range(3):
-                z, p, k = signal.ss2zpk(ss.A, ss.B[:, [j]], Cd[[i]], np.zeros((1, 1)))
-                _, h = signal.freqresp((z, p, k), w)
-                H[:, i] += h * np.exp(sign * 1j * w * Y32.a / V200)
-        else:
-            for n, wn in enumerate(w):
-                x = scipy.linalg.solve(1j * wn * np.eye(12) - ss.A, ss.B[:, j])
-                H[n] += (Cd @ x) * np.exp(sign * 1j * wn * Y32.a / V200)
+        for n, wn in enumerate(w):
+            x = scipy.linalg.solve(1j * wn * np.eye(12) - ss.A, ss.B[:, j])
+            H[n] += (Cd @ x) * np.exp(sign * 1j * wn * Y32.a / V200)
     return H
 
 
 def test_frequency_response_matches_the_state_space_form():
     # Independent method: C (i omega I - A)^-1 B of the 12-state first-order form,
     # solved per frequency by scipy.linalg, inputs combined with exp(+-i omega a / V).
-    # Both are direct solves of well-conditioned systems: 1e-9 relative.
+    # Both are backward-stable direct solves, each good to eps cond(i omega I - A) in norm:
+    # cond <= 3.9e6 over 0.1-30 Hz, so 8.7e-10; 1e-9 relative (measured 2.4e-13).
     f = np.linspace(0.1, 30.0, 300)
     np.testing.assert_allclose(frequency_response(Y32, V200, f).points,
-                               _state_space_reference(f, via_zpk=False), rtol=1e-9, atol=0)
+                               _state_space_reference(f), rtol=1e-9, atol=0)
 
 
-@pytest.mark.filterwarnings("ignore::scipy.signal.BadCoefficients")
-def test_frequency_response_matches_scipy_signal():
-    # scipy.signal.freqresp on the zero-pole-gain form of the state-space system.
-    # ss2zpk finds the zeros from a badly conditioned polynomial (scipy warns);
-    # measured 1.4e-9 worst case over 0.1-30 Hz, so 1e-8 relative.
+def test_frequency_response_matches_the_modal_expansion():
+    # Independent method with an a-priori error bound: the partial-fraction (modal) expansion
+    # H(omega) = sum_k (C x_k)(y_k B u) / (i omega - lambda_k) of the 12-state form, A = X diag(lambda) Y,
+    # Y = X^-1. Its rounding is at most ~ n eps cond(X) sum_k |term_k| (Higham, ch. 14 and 3: the
+    # eigen-decomposition is backward stable, the inverse costs cond(X)); the direct solve of
+    # frequency_response adds eps cond(Z(omega)) |H|. Measured: 1.2 % of that bound at worst, 6.7e-13
+    # relative. (This replaces a comparison with scipy.signal's zero-pole-gain form, whose zeros come
+    # from an ill-conditioned polynomial with no usable bound: 1.4e-9 measured against 1e-8 allowed.)
     f = np.linspace(0.1, 30.0, 300)
-    np.testing.assert_allclose(frequency_response(Y32, V200, f).points,
-                               _state_space_reference(f, via_zpk=True), rtol=1e-8, atol=0)
+    w = 2 * np.pi * f
+    ss = state_space(Y32, V200)
+    lam, X = np.linalg.eig(ss.A)
+    Cd = np.hstack([output_matrix(Y32), np.zeros((3, 6))])
+    u = np.stack([np.exp(1j * w * Y32.a / V200), np.exp(-1j * w * Y32.a / V200)], axis=-1)
+    yBu = (np.linalg.solve(X, ss.B) @ u.T).T  # (n_f, 12)
+    terms = (Cd @ X)[None, :, :] * (yBu / (1j * w[:, None] - lam[None, :]))[:, None, :]  # (n_f, 3, 12)
+    H = terms.sum(axis=-1)
+    eps = np.finfo(float).eps
+    Z = 1j * w[:, None, None] * np.eye(12) - ss.A
+    bound = eps * (12 * np.linalg.cond(X) * np.abs(terms).sum(axis=-1) + np.linalg.cond(Z)[:, None] * np.abs(H))
+    err = np.abs(frequency_response(Y32, V200, f).points - H)
+    assert np.all(err <= bound), (err / bound).max()
 
 
 def test_rms_matches_adaptive_quadrature_of_eq18():

@@ -162,7 +162,8 @@ def test_ensemble_statistics_within_standard_errors_of_the_prediction():
     q = t_quantile(64)
     for i, o in enumerate(plan.outputs):
         assert abs(res.rms[i] - res.expected[i]) <= q * res.standard_error[i], o.name
-        assert res.expected[i] == pytest.approx(res.predicted[i], rel=1e-3), o.name
+        # the step rule's 1e-3 PSD error is 5e-4 in r.m.s. (measured 2.8e-5 at worst over the 15)
+        assert res.expected[i] == pytest.approx(res.predicted[i], rel=5e-4), o.name
     # Wrong physics is seen: the same ensemble against the prediction of a bogie whose
     # lateral primary stiffness is 20 % higher fails for several outputs (the standard
     # error is ~0.2 %: the shift is tens of standard errors).
@@ -190,7 +191,9 @@ def test_measured_track_expectation_uses_the_scenario_level(monkeypatch):
     root = Path(__file__).resolve().parents[1]
     s = load_scenario(root / "scenarios" / "measured-track-example.toml").with_overrides({"track.level": "high"})
     plan = plan_from_scenario(s)
-    np.testing.assert_allclose(np.sqrt(expected_mean_square(plan)), predicted_rms(plan), rtol=1e-3)
+    # 5e-4: the step rule's 1e-3 PSD error in r.m.s. (measured 1.9e-5 to 8.6e-5); a level read from
+    # the default would be off by 70 %.
+    np.testing.assert_allclose(np.sqrt(expected_mean_square(plan)), predicted_rms(plan), rtol=5e-4)
 
 
 def _cli(argv):

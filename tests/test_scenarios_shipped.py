@@ -76,7 +76,10 @@ def test_high_irregularity_scales_the_response(capsys):
     assert a["track.level"] == "high" and b["track.level"] == "low"
     ra = sweep.frequency_task(a.to_toml(), {})["rms_acceleration_m_s2"]
     rb = sweep.frequency_task(b.to_toml(), {})["rms_acceleration_m_s2"]
-    np.testing.assert_allclose(ra / rb, math.sqrt(6.125 / 2.119), rtol=1e-3)  # linear model: sqrt of A ratio
+    # Linear model: the r.m.s. scales exactly with sqrt(A); the two runs differ only in the level A
+    # (eq. 15), so the ratio is exact up to rounding (measured 1.8e-15); 1e-12 leaves room for the
+    # summation order of another BLAS. (It was 1e-3, which a 0.1 % error in the level would pass.)
+    np.testing.assert_allclose(ra / rb, math.sqrt(6.125 / 2.119), rtol=1e-12)
 
 
 def test_measured_example_profile():

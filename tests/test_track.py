@@ -97,7 +97,11 @@ def test_same_seed_same_geometry_on_two_grids():
     k_lo_extra = tr.k_range[1] + 1
     amps, _ = wide.components(seed)
     expected_var = 0.5 * np.sum(amps[k_lo_extra - wide.k_range[0]:] ** 2)
-    assert np.mean(extra**2) == pytest.approx(expected_var, rel=0.05)  # not a full period of the short waves: 5 %
+    # The coarse grid spans the whole period 2a with every extra wavelength above its Nyquist limit,
+    # so the cosines are orthogonal on it and the mean square is sum A_k^2 / 2 exactly, as in
+    # test_period_variance_equals_half_sum_of_squared_amplitudes: measured 1.1e-15; 1e-10 as there.
+    # (It was 5 %, which would pass an extra component dropped or doubled.)
+    assert np.mean(extra**2) == pytest.approx(expected_var, rel=1e-10)
 
 
 def test_realisation_k_independent_of_count():
