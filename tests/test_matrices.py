@@ -53,3 +53,43 @@ def test_state_space_reproduces_equations_of_motion():
     # Output points (ERRATA.md): y_b, y_b + a alpha_b, y_b - a alpha_b.
     np.testing.assert_array_equal(output_matrix(p)[:, :2], [[1, 0], [1, p.a], [1, -p.a]])
     assert np.all(ss.D == 0.0)  # the alignment acts on the wheelsets only
+
+
+# Mutation testing (docs/testing.md) found these three behaviours untested by the physics tests.
+
+def test_speed_must_be_finite_and_positive():
+    # eqs. (5)-(8) divide by V: zero, negative and non-finite speeds are refused, not computed with.
+    import pytest
+
+    from simulator.errors import InputError
+
+    for V in (0.0, -1.0, float("nan"), float("inf")):
+        for build in (lambda v: damping_matrix(Y32, v), lambda v: state_space(Y32, v)):
+            with pytest.raises(InputError):
+                build(V)
+
+
+def test_state_space_outputs_are_the_ones_asked_for():
+    # C and D have one row per selected output, in the order of resolve_outputs; the frame
+    # accelerations' rows do not depend on what else is selected (they are exact copies).
+    from simulator.model.outputs import as_outputs
+
+    default, every = state_space(Y32, 50.0), state_space(Y32, 50.0, outputs="all")
+    names = tuple(o.name for o in as_outputs("all"))
+    assert every.output_names == names and every.C.shape == (len(names), 12) and every.D.shape == (len(names), 2)
+    assert default.C.shape == (3, 12) and default.output_names == names[:3]
+    np.testing.assert_array_equal(every.C[:3], default.C)
+    one = state_space(Y32, 50.0, outputs=[names[5]])
+    assert one.output_names == (names[5],)
+    np.testing.assert_array_equal(one.C, every.C[[5]])
+
+
+def test_suspension_matrices_are_k_and_c_without_contact():
+    # The contact terms of eqs. (3)-(8) are all proportional to kappa (creep coefficient), so with
+    # kappa = 1e-300 the contact terms are below 1e-290 and K, C(V) are the primary suspension alone.
+    from simulator.model.matrices import suspension_matrices
+
+    p = Y32.replace(kappa=1e-300)
+    Ks, Cs = suspension_matrices(Y32)
+    np.testing.assert_allclose(Ks, stiffness_matrix(p), rtol=0, atol=1e-280)
+    np.testing.assert_allclose(Cs, damping_matrix(p, 50.0), rtol=0, atol=1e-280)
