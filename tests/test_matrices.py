@@ -89,7 +89,9 @@ def test_suspension_matrices_are_k_and_c_without_contact():
     # kappa = 1e-300 the contact terms are below 1e-290 and K, C(V) are the primary suspension alone.
     from simulator.model.matrices import suspension_matrices
 
-    p = Y32.replace(kappa=1e-300)
-    Ks, Cs = suspension_matrices(Y32)
+    # Y32's b is 1 m, where b, b**2 and 1/b**2 agree: a b of 0.8 m tells them apart.
+    q = Y32.replace(b=0.8)
+    p = q.replace(kappa=1e-300)
+    Ks, Cs = suspension_matrices(q)
     np.testing.assert_allclose(Ks, stiffness_matrix(p), rtol=0, atol=1e-280)
     np.testing.assert_allclose(Cs, damping_matrix(p, 50.0), rtol=0, atol=1e-280)
