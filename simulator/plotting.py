@@ -56,7 +56,7 @@ _SYMBOLS = [(r"\bk_([xy])\b", r"$k_\1$"), (r"\bV_c\b", r"$V_c$"),
 
 
 def math_label(text: str) -> str:
-    """``text`` with its plain symbols (k_x, V_c, |H|, V/(4a), m/s^2, +-) as mathtext; text that
+    """``text`` with its plain symbols (``k_x``, ``V_c``, ``|H|``, ``V/(4a)``, ``m/s^2``, ``+-``) as mathtext; text that
     already holds mathtext (a ``$``) is left as it is."""
     if "$" in text:
         return text
@@ -132,9 +132,10 @@ def _label(name: str) -> str:
 
 @styled
 def plot_validation(directory, report, fmt: str = "png", title: bool = False) -> list[Path]:
-    """Plots of a validation report (``psd.FMT``, ``rms.FMT``): each output's ensemble Welch PSD with its 99 %
-    chi-square band over the window-smoothed prediction, the validation band's edges marked; the r.m.s.
-    with error bars. The convention, ensemble size and degrees of freedom head the legend."""
+    """Plots of a validation report (``psd.FMT``, ``rms.FMT``): each channel's ensemble Welch PSD with its
+    99 % chi-square band over the window-smoothed prediction (left) and their ratio against the band, the
+    bins outside it marked, with the check's numbers (right); the r.m.s. with error bars. The convention,
+    ensemble size and degrees of freedom head the legend."""
     from simulator.signals.spectra import chi2_band
 
     out = Path(directory)
@@ -143,27 +144,43 @@ def plot_validation(directory, report, fmt: str = "png", title: bool = False) ->
     f = report.freqs
     sel = (f >= report.psd_band_hz[0]) & (f <= report.psd_band_hz[1])
     names = [c.name for c in report.channels] + [n for n, _ in report.inputs]
-    fig, axes = plt.subplots(len(names), 1, figsize=(6.4, 1.9 * len(names) + 0.6), sharex=True)
-    axes = np.atleast_1d(axes)
+    checks = [c.psd for c in report.channels] + [chk for _, chk in report.inputs]
+    # left: each PSD (band, reference, the estimate dashed on top); right: estimate / reference
+    # against the band, where the check itself (and the band, narrow on a log scale) can be seen
+    fig, axes = plt.subplots(len(names), 2, figsize=(8.4, 1.55 * len(names) + 0.9), sharex=True,
+                             gridspec_kw={"width_ratios": [1.6, 1.0]}, squeeze=False)
     words = (f"one-sided PSD per Hz, convention '{report.convention}', {report.realisations} realisations, "
-             f"$\\nu$ = {report.nu:.0f}")
-    for ax, i, name in zip(axes, range(len(names)), names):
-        ref = report.reference[i][sel]
-        # band, then the reference, then the estimate on top, dashed: readable in greyscale too
-        ax.fill_between(f[sel], lo * ref, hi * ref, color="0.82", lw=0, label="99 % chi-square band")
+             f"$\\nu$ = {report.nu:.0f} degrees of freedom per bin")
+    for row, (name, chk) in enumerate(zip(names, checks)):
+        ax, axr = axes[row]
+        ref = report.reference[row][sel]
+        est = report.estimate[row][sel]
+        ax.fill_between(f[sel], lo * ref, hi * ref, color="0.8", lw=0, label="99 % chi-square band")
         ax.semilogy(f[sel], ref, "-", color="0.0", lw=0.9, label="frequency domain (window-smoothed)")
-        ax.semilogy(f[sel], report.estimate[i][sel], "--", color="0.35", lw=1.1, zorder=3,
-                    label="ensemble Welch estimate")
-        for edge in report.band_hz:
-            if f[sel][0] < edge < f[sel][-1]:
-                ax.axvline(edge, color="0.4", lw=0.8, ls=(0, (6, 2, 1, 2)), zorder=1)
-        unit = "(m/s$^2$)$^2$/Hz" if i < 3 else "m$^2$/Hz"
+        ax.semilogy(f[sel], est, "--", color="0.45", lw=1.1, zorder=3, label="ensemble Welch estimate")
+        axr.axhspan(lo, hi, color="0.8", lw=0)
+        axr.axhline(1.0, color="0.0", lw=0.9)
+        axr.plot(f[sel], est / ref, "-", color="0.3", lw=0.7, zorder=3)
+        outside = (est < lo * ref) | (est > hi * ref)
+        axr.plot(f[sel][outside], (est / ref)[outside], "x", color="0.0", ms=3.5, zorder=4,
+                 label="bins outside the band")
+        axr.set_ylim(min(0.8 * lo, 0.95), max(1.2 * hi, 1.05))
+        if chk is not None:
+            axr.annotate(f"{100 * chk.fraction_outside:.2f} % outside (allowed {100 * chk.allowed_fraction:.3g} %), "
+                         f"z = {chk.log_ratio_z:+.2f}", (0.02, 0.04), xycoords="axes fraction", fontsize=6.5,
+                         va="bottom", ha="left", color="0.15")
+        unit = "(m/s$^2$)$^2$/Hz" if row < len(report.channels) else "m$^2$/Hz"
         ax.set_ylabel(f"{_label(name)}\n[{unit}]", fontsize=8)
-    axes[0].legend(fontsize=7, title=words, title_fontsize=7, loc="lower left")
+        axr.set_ylabel("estimate / reference", fontsize=7)
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=3, fontsize=7,
+               title=words, title_fontsize=7.5, frameon=False)
     if title:
-        axes[0].set_title(words)
-    axes[-1].set_xlabel("frequency $f$ [Hz] (dash-dot: the validation band's edges)")
-    fig.align_ylabels(axes)
+        fig.suptitle(words, y=1.06)
+    for ax in axes[-1]:
+        ax.set_xlabel("frequency $f$ [Hz]")
+    fig.align_ylabels(axes[:, 0])
+    fig.tight_layout()
     paths = [_save(fig, out / f"psd.{fmt}")]
     fig, ax = plt.subplots(figsize=(4.8, 3.4))
     x = np.arange(len(report.channels))
@@ -423,7 +440,7 @@ def plot_assessment(path, results) -> Path:
                          color=grey, ms=4, capsize=3, lw=1.0, mfc=grey if j == 0 else "white",
                          label=label.rstrip(": ") or "realisations above the limit")
         if limit is not None:
-            ax.axhline(limit, color="k", lw=1.0, ls="-.", label=f"limit {limit:.3g} {unit.replace('$', '')}")
+            ax.axhline(limit, color="k", lw=1.0, ls="-.", label=f"limit {limit:.3g} {unit}")
         speeds = sorted({p["speed_km_h"] for _, d in results for p in d["points"]})
         skipped = sorted({p["speed_km_h"] for _, d in results for p in d["points"] if not p["stable"]})
         if skipped:

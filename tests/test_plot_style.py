@@ -138,3 +138,30 @@ def test_figure_formats_are_the_command_lines(capsys, tmp_path):
                  "--plot", str(tmp_path / "t.jpg")])
     err = capsys.readouterr().err
     assert code == 2 and ".png, .pdf, .svg" in err and not (tmp_path / "t.csv").exists()
+
+
+def test_validation_plot_shows_the_ratio_against_the_band(tmp_path, captured, capsys):
+    # right column: estimate / reference with the 99 % chi-square band [lo, hi] of nu degrees of freedom
+    # (a band a few per cent wide is invisible on the PSD's log axis), the bins outside it marked
+    from simulator.cli import main
+    from simulator.cli.validate import file_validation
+    from simulator.signals.spectra import chi2_band
+
+    run = tmp_path / "r.h5"
+    assert main(["simulate", "smoke", "--out", str(run), "--quiet"]) == 0
+    report = file_validation(run)[1]
+    plotting.plot_validation(tmp_path / "rep", report)
+    fig = captured[0][0]
+    n = len(report.channels) + len(report.inputs)
+    assert len(fig.axes) == 2 * n
+    lo, hi = chi2_band(report.nu)
+    f = report.freqs
+    sel = (f >= report.psd_band_hz[0]) & (f <= report.psd_band_hz[1])
+    for row in range(n):
+        ax_ratio = fig.axes[2 * row + 1]
+        ratio = [ln for ln in ax_ratio.get_lines() if ln.get_linestyle() == "-" and len(ln.get_xdata()) == sel.sum()]
+        np.testing.assert_allclose(ratio[0].get_ydata(), report.estimate[row][sel] / report.reference[row][sel],
+                                   rtol=1e-15)
+        span = ax_ratio.patches[0]  # axhspan: a rectangle from y = lo, of height hi - lo
+        assert span.get_y() == pytest.approx(lo, rel=1e-12)
+        assert span.get_y() + span.get_height() == pytest.approx(hi, rel=1e-12)
