@@ -9,7 +9,11 @@ def register(sub, name):
     p = sub.add_parser(name, help="cross-validate an ensemble (RUN.h5 or a fresh run) against eq. (18)")
     common_options(p)
     simulation_options(p)
-    p.add_argument("--report", metavar="DIR", help="write PNG plots (PSD with confidence band, r.m.s.) to DIR")
+    p.add_argument("--report", metavar="DIR",
+                   help="write plots to DIR: psd (each PSD with its 99 %% chi-square band, and estimate / reference "
+                        "against the band), rms; with --speeds speed_sweep")
+    p.add_argument("--format", choices=("png", "pdf", "svg"), default="png",
+                   help="format of the --report plots (default png, 300 dpi)")
     p.add_argument("--speeds", metavar="START:STOP:STEP",
                    help="km/h, inclusive: validate at each speed (points at or above V_c are skipped)")
     return p
@@ -141,7 +145,7 @@ def run(args) -> int:
         if args.report:
             from simulator.plotting import plot_validation
 
-            plot_validation(args.report, report)
+            plot_validation(args.report, report, args.format)
         text = table(report) + f"\nstatistics {source}"
         if problems:
             text += "\n" + "\n".join(f"INTEGRITY: {p}" for p in problems) + "\nFAILED (the file was changed after it " \
@@ -156,7 +160,7 @@ def run(args) -> int:
     if args.report:
         from simulator.plotting import plot_validation
 
-        plot_validation(args.report, report)
+        plot_validation(args.report, report, args.format)
     emit(args, payload, table(report))
     return 0 if report.passed else 1
 
@@ -189,7 +193,7 @@ def _speed_sweep(args) -> int:
     if args.report:
         from simulator.plotting import plot_speed_validation
 
-        plot_speed_validation(args.report, rows, base)
+        plot_speed_validation(args.report, rows, base, args.format)
     names = list(rows[0]["outputs"]) if rows else []
     label = {n: n.removeprefix("frame_acceleration_") for n in names}
     w = max([11] + [len(v) + 5 for v in label.values()])
