@@ -19,10 +19,14 @@ track / engine / total.  The exact method reports which kernel form
 FILE`` also times the kernels of another generated ``_kernels.py`` (e.g. an
 earlier commit's: ``git show COMMIT:simulator/engine/_kernels.py > /tmp/k0.py``)
 on the same operands, interleaved with the current ones, and prints the ratio.
+``--c-reference`` times the kernels against the same algorithms hand-written in C
+(``scripts/c_reference/kernels.c``, built with gcc in the run), interleaved, after checking
+that both give the same sums of squares, and prints the flop per step and the fraction of
+the FP64 peak measured in the same run by an FMA loop (docs/performance.md).
 Usage::
 
     python scripts/bench_engine.py [--lanes 256] [--steps 4000] [--repeat 7] [--e2e-repeat 3]
-                                   [--outputs all] [--baseline-kernels /tmp/k0.py]
+                                   [--outputs all] [--baseline-kernels /tmp/k0.py] [--c-reference]
 """
 
 from __future__ import annotations
@@ -225,6 +229,115 @@ def bench_nonlinear(L: int = 256, n_steps: int = 4000, repeat: int = 7, laws=("v
     return rows
 
 
+C_SOURCE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "c_reference", "kernels.c")
+#: Flop per realisation-step (mul and add apart), from the loops of c_reference/kernels.c (its header).
+FLOP_PER_STEP = {"exact": 171, "rk4": 891}
+C_VECTOR_WIDTH = 4  # doubles per vector: AVX2 (the widest this machine has; the kernels' LANES are 32)
+
+
+def build_c_reference(vw: int = C_VECTOR_WIDTH):
+    """Compile c_reference/kernels.c (gcc -O3 -march=native -ffp-contract=fast -fopenmp) and load it."""
+    import ctypes
+
+    out = os.path.join(tempfile.mkdtemp(prefix="bogie-c-"), "kernels.so")
+    cmd = ["gcc", "-O3", "-march=native", "-ffp-contract=fast", "-fopenmp", f"-DVW={vw}", "-shared", "-fPIC",
+           "-o", out, C_SOURCE]
+    subprocess.run(cmd, check=True)
+    lib = ctypes.CDLL(out)
+    P, I64, INT, DBL = ctypes.c_void_p, ctypes.c_int64, ctypes.c_int, ctypes.c_double
+    lib.exact_modal.argtypes = [I64, I64, I64, P, P, P, P, P, P, P, P, INT]
+    lib.rk4.argtypes = [I64, I64, I64, P, P, P, P, P, P, P, DBL, P, P, INT]
+    lib.fma_peak.argtypes = [I64, INT]
+    lib.fma_peak.restype = DBL
+    return lib, " ".join(cmd[:6])
+
+
+def fp64_peak(lib, threads: int, repeat: int = 5, n: int = 20_000_000) -> float:
+    """Flop/s of the C FMA loop (12 independent vector chains per thread), best of ``repeat``."""
+    flop = 2 * C_VECTOR_WIDTH * 12 * n * threads
+    return flop / _time(lambda: lib.fma_peak(n, threads), repeat)[0]
+
+
+def bench_c_reference(L: int = 256, n_steps: int = 4000, repeat: int = 7) -> tuple[list[dict], dict, str]:
+    """The numba kernels against the same algorithms in C (``c_reference/kernels.c``), interleaved.
+
+    Both methods (exact: the modal form), statistics only and with the default outputs' histories,
+    1 and 2 threads, and the nonlinear Vermeulen-Johnson kernel (flange on) against C's linear RK4.
+    Checks first that C and numba give the same sums of squares (to 1e-12 relative: the same
+    arithmetic up to FMA contraction). Returns (rows, peaks {threads: flop/s}, compiler line).
+    """
+    import numba
+
+    from simulator import Y32
+    from simulator.engine import _kernels
+    from simulator.engine.nonlinear import NonlinearModel
+    from simulator.model.contact import Contact
+    from simulator.model.outputs import resolve_outputs
+
+    lib, compiler = build_c_reference()
+    ptr = lambda a: None if a is None else a.ctypes.data  # noqa: E731
+    max_threads = min(2, numba.config.NUMBA_NUM_THREADS)
+    peaks = {t: fp64_peak(lib, t) for t in sorted({1, max_threads})}
+    rows = []
+    for method in ("exact", "rk4"):
+        ss, disc, eta, n_a = _setup(method, L, n_steps)
+        m = disc.matrices
+        if method == "exact" and disc.form != "modal":
+            raise SystemExit("the C reference has the modal exact kernel only; discretise chose " + disc.form)
+        _call(_kernels, disc, eta, n_a, np.zeros((12, L)), 10, None, np.zeros((3, L)), 1)  # compile / load
+        x0 = 1e-4 * np.random.default_rng(1).standard_normal((12, L))
+        if method == "exact":  # C works in the modal coordinates throughout: z = t^-1 (x - g1 u_0)
+            u0 = np.stack([eta[n_a], eta[0]])
+            z0 = np.ascontiguousarray(m["tinv"] @ (x0 - m["g1"] @ u0))
+            ops = [np.ascontiguousarray(m[k], dtype=float) for k in ("lam", "gz", "ct", "dw")]
+
+            def run_c(threads, out, sq):
+                z = z0.copy()
+                lib.exact_modal(L, n_steps, n_a, ptr(eta), ptr(z), *map(ptr, ops), ptr(out), ptr(sq), threads)
+        else:
+            ops = [np.ascontiguousarray(m[k], dtype=float) for k in ("ka", "ca", "bv", "c", "d")]
+
+            def run_c(threads, out, sq):
+                x = x0.copy()
+                lib.rk4(L, n_steps, n_a, ptr(eta), ptr(x), *map(ptr, ops), disc.dt, ptr(out), ptr(sq), threads)
+
+        def run_nb(threads, out, sq):
+            _call(_kernels, disc, eta, n_a, x0.copy(), n_steps, out, sq, threads)
+
+        sq_c, sq_nb = np.zeros((3, L)), np.zeros((3, L))
+        run_c(1, None, sq_c)
+        run_nb(1, None, sq_nb)
+        err = float(np.max(np.abs(sq_c / sq_nb - 1.0)))
+        if not err < 1e-12:
+            raise SystemExit(f"{method}: C and numba disagree ({err:.3g} relative): not the same algorithm")
+        for threads in sorted({1, max_threads}):
+            for keep in (False, True):
+                out = np.empty((n_steps, 3, L)) if keep else None
+                tc, tn = [], []
+                for _ in range(repeat):
+                    tc.append(_time(lambda: run_c(threads, out, np.zeros((3, L))), 1)[0])
+                    tn.append(_time(lambda: run_nb(threads, out, np.zeros((3, L))), 1)[0])
+                rows.append(dict(method=method, threads=threads, outputs="history" if keep else "stats only",
+                                 c=L * n_steps / min(tc), numba=L * n_steps / min(tn), agreement=err))
+        if method == "rk4":
+            eta3 = 3.0 * eta
+            model = NonlinearModel(Y32, V_KMH / 3.6, Contact("vermeulen-johnson", flange_contact=True), disc.dt,
+                                   resolve_outputs(None))
+            model.advance(eta3, n_a, np.zeros((12, L)), 10)
+            for threads in sorted({1, max_threads}):
+                for keep in (False, True):
+                    out = np.empty((n_steps, 3, L)) if keep else None
+                    tc, tn = [], []
+                    for _ in range(repeat):
+                        tc.append(_time(lambda: run_c(threads, out, np.zeros((3, L))), 1)[0])
+                        tn.append(_time(lambda: model.advance(eta3, n_a, np.zeros((12, L)), n_steps, out=out,
+                                                              threads=threads), 1)[0])
+                    rows.append(dict(method="rk4 nonlinear (vj)", threads=threads,
+                                     outputs="history" if keep else "stats only",
+                                     c=L * n_steps / min(tc), numba=L * n_steps / min(tn), agreement=None))
+    return rows, peaks, compiler
+
+
 def bench_end_to_end(repeat: int = 3, realisations: int = 256, duration: float = 60.0, methods=None) -> list[dict]:
     """End-to-end throughput (track synthesis + engine, statistics only) per method and thread count.
 
@@ -397,6 +510,10 @@ def main(argv=None) -> None:
                          "the engine alone on the same plan")
     ap.add_argument("--nonlinear", action="store_true",
                     help="also time the nonlinear RK4 kernels (Vermeulen-Johnson, Polach; flange on) against linear rk4")
+    ap.add_argument("--c-reference", action="store_true",
+                    help="also time the kernels against the same algorithms hand-written in C (scripts/c_reference/"
+                         "kernels.c, built with gcc), interleaved, with the flop per step and the fraction of the "
+                         "FP64 peak (measured in the same run by an FMA loop)")
     args = ap.parse_args(argv)
 
     import numba
@@ -432,6 +549,22 @@ def main(argv=None) -> None:
         for r in bench_nonlinear(args.lanes, args.steps, args.repeat):
             print(f"  {r['law']:18} {r['threads']} thr {r['outputs']:10}  linear {_fmt(r['linear'])}  "
                   f"nonlinear {_fmt(r['nonlinear'])}  ratio {r['ratio']:.2f}  (target >= 0.5)")
+    if args.c_reference:
+        busy0, me0 = _cpu_jiffies()
+        t0 = time.perf_counter()
+        crows, peaks, compiler = bench_c_reference(args.lanes, args.steps, args.repeat)
+        busy1, me1 = _cpu_jiffies()
+        others = (busy1 - busy0 - (me1 - me0)) / os.sysconf("SC_CLK_TCK") / (time.perf_counter() - t0)
+        print(f"against hand-written C ({compiler}, {C_VECTOR_WIDTH} doubles per vector), interleaved, best of "
+              f"{args.repeat} [M realisation-steps/s]; CPU used by other processes: {others:.2f} cores")
+        print("  FP64 peak (FMA loop): " + ", ".join(f"{t} thr {p / 1e9:.1f} GFlop/s" for t, p in peaks.items()))
+        for r in crows:
+            flop = FLOP_PER_STEP["rk4" if r["method"].startswith("rk4") else "exact"]
+            peak = peaks[r["threads"]]
+            print(f"  {r['method']:18} {r['threads']} thr {r['outputs']:10}  C {_fmt(r['c'])}  numba "
+                  f"{_fmt(r['numba'])}  numba / C {r['numba'] / r['c']:.2f} (target >= 0.9)  "
+                  f"{flop} flop/step: C {100 * r['c'] * flop / peak:4.1f} %, numba {100 * r['numba'] * flop / peak:4.1f} %"
+                  " of peak")
     if args.user_runs:
         busy0, me0 = _cpu_jiffies()
         t0 = time.perf_counter()
