@@ -231,7 +231,7 @@ def bench_nonlinear(L: int = 256, n_steps: int = 4000, repeat: int = 7, laws=("v
 
 C_SOURCE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "c_reference", "kernels.c")
 #: Flop per realisation-step (mul and add apart), from the loops of c_reference/kernels.c (its header).
-FLOP_PER_STEP = {"exact": 171, "rk4": 891}
+FLOP_PER_STEP = {"exact": 171, "exact dense": 411, "rk4": 891}
 C_VECTOR_WIDTH = 4  # doubles per vector: AVX2 (the widest this machine has; the kernels' LANES are 32)
 
 
@@ -246,6 +246,7 @@ def build_c_reference(vw: int = C_VECTOR_WIDTH):
     lib = ctypes.CDLL(out)
     P, I64, INT, DBL = ctypes.c_void_p, ctypes.c_int64, ctypes.c_int, ctypes.c_double
     lib.exact_modal.argtypes = [I64, I64, I64, P, P, P, P, P, P, P, P, INT]
+    lib.exact_dense.argtypes = [I64, I64, I64, P, P, P, P, P, P, P, P, INT]
     lib.rk4.argtypes = [I64, I64, I64, P, P, P, P, P, P, P, DBL, P, P, INT]
     lib.fma_peak.argtypes = [I64, INT]
     lib.fma_peak.restype = DBL
@@ -261,7 +262,7 @@ def fp64_peak(lib, threads: int, repeat: int = 5, n: int = 20_000_000) -> float:
 def bench_c_reference(L: int = 256, n_steps: int = 4000, repeat: int = 7) -> tuple[list[dict], dict, str]:
     """The numba kernels against the same algorithms in C (``c_reference/kernels.c``), interleaved.
 
-    Both methods (exact: the modal form), statistics only and with the default outputs' histories,
+    Both methods (exact: the modal form and the dense fallback), statistics only and with the default outputs' histories,
     1 and 2 threads, and the nonlinear Vermeulen-Johnson kernel (flange on) against C's linear RK4.
     Checks first that C and numba give the same sums of squares (to 1e-12 relative: the same
     arithmetic up to FMA contraction). Returns (rows, peaks {threads: flop/s}, compiler line).
@@ -279,11 +280,15 @@ def bench_c_reference(L: int = 256, n_steps: int = 4000, repeat: int = 7) -> tup
     max_threads = min(2, numba.config.NUMBA_NUM_THREADS)
     peaks = {t: fp64_peak(lib, t) for t in sorted({1, max_threads})}
     rows = []
-    for method in ("exact", "rk4"):
-        ss, disc, eta, n_a = _setup(method, L, n_steps)
+    import dataclasses
+
+    for method in ("exact", "exact dense", "rk4"):
+        ss, disc, eta, n_a = _setup(method.split()[0], L, n_steps)
         m = disc.matrices
         if method == "exact" and disc.form != "modal":
-            raise SystemExit("the C reference has the modal exact kernel only; discretise chose " + disc.form)
+            raise SystemExit("the Y32's exact step should take the modal form; discretise chose " + disc.form)
+        if method == "exact dense":  # the fallback kernel on the same operands (as tests/test_integrators.py does)
+            disc = dataclasses.replace(disc, form="dense")
         _call(_kernels, disc, eta, n_a, np.zeros((12, L)), 10, None, np.zeros((3, L)), 1)  # compile / load
         x0 = 1e-4 * np.random.default_rng(1).standard_normal((12, L))
         if method == "exact":  # C works in the modal coordinates throughout: z = t^-1 (x - g1 u_0)
@@ -294,6 +299,13 @@ def bench_c_reference(L: int = 256, n_steps: int = 4000, repeat: int = 7) -> tup
             def run_c(threads, out, sq):
                 z = z0.copy()
                 lib.exact_modal(L, n_steps, n_a, ptr(eta), ptr(z), *map(ptr, ops), ptr(out), ptr(sq), threads)
+        elif method == "exact dense":  # C advances w = x - g1 u
+            w0 = np.ascontiguousarray(x0 - m["g1"] @ np.stack([eta[n_a], eta[0]]))
+            ops = [np.ascontiguousarray(m[k], dtype=float) for k in ("phi", "gw", "c", "dw")]
+
+            def run_c(threads, out, sq):
+                w = w0.copy()
+                lib.exact_dense(L, n_steps, n_a, ptr(eta), ptr(w), *map(ptr, ops), ptr(out), ptr(sq), threads)
         else:
             ops = [np.ascontiguousarray(m[k], dtype=float) for k in ("ka", "ca", "bv", "c", "d")]
 
@@ -559,7 +571,7 @@ def main(argv=None) -> None:
               f"{args.repeat} [M realisation-steps/s]; CPU used by other processes: {others:.2f} cores")
         print("  FP64 peak (FMA loop): " + ", ".join(f"{t} thr {p / 1e9:.1f} GFlop/s" for t, p in peaks.items()))
         for r in crows:
-            flop = FLOP_PER_STEP["rk4" if r["method"].startswith("rk4") else "exact"]
+            flop = FLOP_PER_STEP["rk4" if r["method"].startswith("rk4") else r["method"]]
             peak = peaks[r["threads"]]
             print(f"  {r['method']:18} {r['threads']} thr {r['outputs']:10}  C {_fmt(r['c'])}  numba "
                   f"{_fmt(r['numba'])}  numba / C {r['numba'] / r['c']:.2f} (target >= 0.9)  "

@@ -6,6 +6,7 @@
  * benchmark with -O3 -march=native -ffp-contract=fast (FMA contraction only, no other fast-math).
  * Flop per realisation-step (mul and add counted apart, as the FMA units do them in one):
  *   exact modal: 3 outputs x 27 + 3 x 2 (sums of squares) + 12 x 7 (2x2 blocks and input) = 171;
+ *   exact dense: 3 x 27 + 3 x 2 + 12 x 27 (the 12 x 12 map and input) = 411;
  *   rk4: 4 stages x 6 x 27 + 3 x 12 x 2 (stage states) + 12 x 7 (update) + 87 (outputs) = 891.
  */
 #include <stdint.h>
@@ -54,6 +55,45 @@ void exact_modal(int64_t L, int64_t n_steps, int64_t n_a, const double *eta, dou
             for (int i = 0; i < 12; i++) s[i] = t[i];
         }
         for (int i = 0; i < 12; i++) store(z + i * L + o, s[i]);
+        store(sumsq + o, q0); store(sumsq + L + o, q1); store(sumsq + 2 * L + o, q2);
+    }
+}
+
+/* The dense fallback: w (12, L) = x - g1 u, advanced in place; phi (12, 12), gw (12, 2); c (3, 12),
+   dw (3, 2): y = c w + dw u, w <- phi w + gw u. */
+void exact_dense(int64_t L, int64_t n_steps, int64_t n_a, const double *eta, double *w, const double *phi,
+                 const double *gw, const double *c, const double *dw, double *out, double *sumsq, int threads)
+{
+    vd PHI[144], GW[24], C[36], DW[6];
+    for (int i = 0; i < 144; i++) PHI[i] = (vd){} + phi[i];
+    for (int i = 0; i < 24; i++) GW[i] = (vd){} + gw[i];
+    for (int i = 0; i < 36; i++) C[i] = (vd){} + c[i];
+    for (int i = 0; i < 6; i++) DW[i] = (vd){} + dw[i];
+    #pragma omp parallel for schedule(static) num_threads(threads)
+    for (int64_t v = 0; v < L / VW; v++) {
+        const int64_t o = v * VW;
+        vd s[12], q0, q1, q2;
+        for (int i = 0; i < 12; i++) s[i] = load(w + i * L + o);
+        q0 = load(sumsq + o); q1 = load(sumsq + L + o); q2 = load(sumsq + 2 * L + o);
+        for (int64_t k = 0; k < n_steps; k++) {
+            const vd uf = load(eta + (k + n_a) * L + o), ur = load(eta + k * L + o);
+            vd y[3];
+            for (int j = 0; j < 3; j++) {
+                vd a = C[j * 12] * s[0];
+                for (int i = 1; i < 12; i++) a += C[j * 12 + i] * s[i];
+                y[j] = a + DW[j * 2] * uf + DW[j * 2 + 1] * ur;
+            }
+            q0 += y[0] * y[0]; q1 += y[1] * y[1]; q2 += y[2] * y[2];
+            if (out) for (int j = 0; j < 3; j++) store(out + (k * 3 + j) * L + o, y[j]);
+            vd t[12];
+            for (int i = 0; i < 12; i++) {
+                vd a = PHI[i * 12] * s[0];
+                for (int j = 1; j < 12; j++) a += PHI[i * 12 + j] * s[j];
+                t[i] = a + GW[i * 2] * uf + GW[i * 2 + 1] * ur;
+            }
+            for (int i = 0; i < 12; i++) s[i] = t[i];
+        }
+        for (int i = 0; i < 12; i++) store(w + i * L + o, s[i]);
         store(sumsq + o, q0); store(sumsq + L + o, q1); store(sumsq + 2 * L + o, q2);
     }
 }
