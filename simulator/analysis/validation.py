@@ -19,6 +19,12 @@ false-alarm rate:
    whose variance accounts for the correlation of neighbouring Hann bins;
    ``|z| <= 3``. False-alarm rate 0.27 %.
 
+The stated rates are exact for a Gaussian track (random amplitudes, the filter
+track). With deterministic amplitudes (the default) the process is not Gaussian;
+the rates measured there (:data:`DETERMINISTIC_AMPLITUDE_RATES`, docs/calibration.md)
+are reported beside the stated ones, not used to recalibrate the thresholds: they
+belong to one run configuration, and are at or below the stated ones.
+
 Bins where the reference is negligible (below 1e-3 of its median: the
 geometric-filter notches and the band edges) are excluded and reported. The
 inputs eta_front and eta_rear are checked with criteria 2 and 3 as well.
@@ -39,6 +45,12 @@ from simulator.engine.plan import RunPlan
 PSD_CHECK_BAND_HZ = (0.5, 20.0)
 #: Two-sided tail probability equivalent to 3 sigma.
 THREE_SIGMA_TAIL = 2 * 0.5 * math.erfc(3 / math.sqrt(2))
+#: False-alarm rates per check measured with deterministic amplitudes (the default spectral track,
+#: whose process is not Gaussian: the stated rates are exact for random amplitudes and the filter
+#: track) on the default run (rk4, 64 x 60 s), 200 seeds, docs/calibration.md: no check failed; the
+#: r.m.s. z has variance 1.11 (rate 2 Phi(-q / 1.05) = 0.3 %), the level z 0.18 (2 Phi(-3 / 0.43) =
+#: 3e-12, given as its bound 1e-6), and no Welch bin of 31 400 fell outside its 99 % band.
+DETERMINISTIC_AMPLITUDE_RATES = {"rms": 3e-3, "log_ratio": 1e-6, "psd_bins": 0.0}
 
 
 def t_quantile(n: int) -> float:
@@ -55,6 +67,21 @@ def false_alarm_bins(M: int, p: float = 0.01, allowed: float = 0.05) -> float:
     from scipy.stats import binom
 
     return float(binom.sf(math.floor(allowed * M), M, p))
+
+
+def rms_criterion(mean_square: np.ndarray, expected: np.ndarray):
+    """Criterion 1 on per-realisation mean squares (N, n_y) against the expected r.m.s. (n_y,).
+
+    Returns (rms, standard error, limit q, passed): passed where |rms - expected| <= q SE, q =
+    :func:`t_quantile` (N); False where the standard error is not finite (N = 1).
+    """
+    from simulator.engine.ensemble import ensemble_statistics
+
+    rms, se = ensemble_statistics(mean_square)
+    q = t_quantile(np.shape(mean_square)[0])
+    with np.errstate(invalid="ignore"):
+        ok = np.isfinite(se) & (np.abs(rms - np.asarray(expected, dtype=float)) <= q * se)
+    return rms, se, q, ok
 
 
 @dataclasses.dataclass(frozen=True)
@@ -94,10 +121,24 @@ class ValidationReport:
     freqs: np.ndarray
     estimate: np.ndarray
     reference: np.ndarray
+    #: The spectral track's amplitude law ("deterministic" or "random"); None for the filter and measured tracks.
+    amplitudes: str | None = None
 
     @property
     def passed(self) -> bool:
         return all(c.passed for c in self.channels) and all(chk.passed for _, chk in self.inputs)
+
+    def false_alarm_rates(self) -> dict:
+        """The stated false-alarm rate per check and, for deterministic amplitudes, the measured ones."""
+        d = {"rms": THREE_SIGMA_TAIL, "log_ratio": THREE_SIGMA_TAIL,
+             "psd_bins_if_independent": {c.name: false_alarm_bins(c.psd.compared_bins)
+                                         for c in self.channels if c.psd is not None},
+             "amplitudes": self.amplitudes, "stated_rates_exact": self.amplitudes != "deterministic"}
+        if self.amplitudes == "deterministic":
+            d["measured_deterministic_amplitudes"] = {
+                **DETERMINISTIC_AMPLITUDE_RATES,
+                "measured_on": "the default run (rk4, 64 x 60 s), 200 seeds; docs/calibration.md"}
+        return d
 
     def as_dict(self) -> dict:
         """The JSON shape of ``bogie validate --json`` (that of ``simulate --json`` extended)."""
@@ -130,11 +171,7 @@ class ValidationReport:
             "rms_acceleration_m_s2": rms,
             "outputs": outputs,
             "inputs": {name: psd_dict(chk) for name, chk in self.inputs},
-            "false_alarm_rates": {
-                "rms": THREE_SIGMA_TAIL, "log_ratio": THREE_SIGMA_TAIL,
-                "psd_bins_if_independent": {c.name: false_alarm_bins(c.psd.compared_bins)
-                                            for c in self.channels if c.psd is not None},
-            },
+            "false_alarm_rates": self.false_alarm_rates(),
         }
 
 
@@ -210,7 +247,7 @@ def validate(plan: RunPlan, mean_square: np.ndarray, freqs: np.ndarray, welch_me
         The Welch estimate was made at 1 / (decimation dt) after the decimating FIR.
     """
     from simulator.signals.spectra import hann_edof
-    from simulator.engine.ensemble import ensemble_statistics, predicted_rms
+    from simulator.engine.ensemble import predicted_rms
 
     ms = np.asarray(mean_square, dtype=float)
     N = ms.shape[0]
@@ -220,11 +257,10 @@ def validate(plan: RunPlan, mean_square: np.ndarray, freqs: np.ndarray, welch_me
 
         raise InputError(f"validation of {n_y} outputs needs mean squares (N, {n_y}) and Welch PSDs "
                          f"({n_y + 2}, n_f); got {ms.shape} and {np.shape(welch_mean)}")
-    rms, se = ensemble_statistics(ms)
     if predicted is None:
         predicted = predicted_rms(plan)
     expected = np.sqrt(expected_mean_square(plan))
-    q = t_quantile(N)
+    rms, se, q, rms_ok = rms_criterion(ms, expected)
     nu = float(hann_edof(segments) * N)
     lo = max(PSD_CHECK_BAND_HZ[0], plan.effective_band_hz[0])
     hi = min(PSD_CHECK_BAND_HZ[1], plan.effective_band_hz[1])
@@ -232,7 +268,7 @@ def validate(plan: RunPlan, mean_square: np.ndarray, freqs: np.ndarray, welch_me
     channels = []
     for i, out in enumerate(plan.outputs):
         chk = compare_psd(freqs, welch_mean[i], ref[i], nu, (lo, hi))
-        ok = bool(abs(rms[i] - expected[i]) <= q * se[i]) if np.isfinite(se[i]) else False
+        ok = bool(rms_ok[i])
         channels.append(ChannelCheck(
             name=out.name, unit=out.unit, simulated=float(rms[i]), standard_error=float(se[i]),
             predicted=float(predicted[i]),
@@ -243,7 +279,8 @@ def validate(plan: RunPlan, mean_square: np.ndarray, freqs: np.ndarray, welch_me
     inputs = tuple((name, compare_psd(freqs, welch_mean[n_y + j], ref[n_y + j], nu, (lo, hi)))
                    for j, name in enumerate(("eta_front", "eta_rear")))
     return ValidationReport(tuple(channels), inputs, N, plan.psd.convention, plan.effective_band_hz,
-                            (lo, hi), nperseg, segments, nu, freqs, welch_mean, ref)
+                            (lo, hi), nperseg, segments, nu, freqs, welch_mean, ref,
+                            plan.track.amplitudes if plan.track.spectral is not None else None)
 
 
 def run_and_validate(plan: RunPlan, consumers=(), **run_kwargs):

@@ -125,6 +125,13 @@ def table(report) -> str:
                      + ")")
     lines.append("criteria: |sim - expected| <= t(99.73 %) SE; <= 5 % of 0.5-20 Hz bins outside the 99 % "
                  "chi-square band; |log-ratio z| <= 3")
+    rates = d["false_alarm_rates"]
+    if rates.get("measured_deterministic_amplitudes"):
+        m = rates["measured_deterministic_amplitudes"]
+        lines.append(f"false alarms per check: stated {100 * rates['rms']:.2g} % (r.m.s., level; exact for a Gaussian "
+                     f"track); measured with deterministic amplitudes, this track (default run): r.m.s. "
+                     f"{100 * m['rms']:.2g} %, level < {m['log_ratio']:.0e}, bins {100 * m['psd_bins']:g} % "
+                     "(docs/calibration.md)")
     lines.append("PASSED" if d["passed"] else "FAILED")
     return "\n".join(lines)
 
