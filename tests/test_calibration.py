@@ -183,7 +183,8 @@ def test_false_alarm_rates_on_the_default_run(default_run_calibration, amplitude
     lo_rate, hi_rate = (2 * norm.sf(q / math.sqrt(v * (S - 1) / chi2.ppf(p, S - 1))) for p in (0.9995, 0.0005))
     assert lo_rate <= rates["rms"] <= hi_rate, (lo_rate, rates["rms"], hi_rate)
     v_hi = level_z.var(ddof=1) * (S - 1) / chi2.ppf(0.0005, S - 1)  # the variance's upper 99.9 % limit
-    assert level_z.var(ddof=1) < band[0] and 2 * norm.sf((3 - abs(level_z.mean())) / math.sqrt(v_hi)) <= rates["log_ratio"]
+    assert level_z.var(ddof=1) < band[0]
+    assert 2 * norm.sf((3 - abs(level_z.mean())) / math.sqrt(v_hi)) <= rates["log_ratio"]
     assert np.all(R["fraction"] == 0) and rates["psd_bins"] == 0.0  # 0 of S x M bins: rate < 2.2e-4 at 99.9 %
 
 

@@ -251,7 +251,7 @@ def test_sweep_points_validate_and_fail_with_the_wrong_model(monkeypatch):
     # point's r.m.s. within t(99.73 %) = 3.26 SE of its expectation (fixed seed 3; each of the 12 checks
     # has a false-alarm rate of 0.27 %; measured |z| <= 1.5). Wrong model (k_y halved): expected shifts
     # 15-163 SE (the smallest at k_x = 50 MN/m, 150 km/h: +12 % against an SE of 0.6 %), at least
-    # 3.26 + 5, and every point fails. 4 x 4 s would leave 3.1 SE at that point: not certain.
+    # 3.26 + 5, and every point fails. 16 x 4 s would leave 3.1 SE at that point: not certain.
     import dataclasses as dc
 
     from simulator.analysis import sweep
@@ -310,8 +310,8 @@ def test_figure_markers_agree_and_fail_with_the_wrong_model(monkeypatch):
     # The markers of Figs. 6 and 8 (k_y = 7 MN/m; 150 km/h; k_x = 20 and 50 MN/m at 200 km/h), rk4,
     # 32 realisations of 20 s, dt = 2 ms. Right model: every marker within t(99.73 %) = 3.26 SE of its
     # curve, plus the curve's exactly known gap to the discretised run's expectation (eq. (18) over
-    # the scenario's band against the run's; measured below 1e-5, asserted below 0.5 %). Wrong model
-    # (k_y halved): expected shifts at least 3.26 + 5 SE at every marker, and every marker fails.
+    # the scenario's band against the run's; measured below 3e-5, asserted below 0.5 %); measured |z| <= 2.2.
+    # Wrong model (k_y halved): expected shifts 21-168 SE (at least 3.26 + 5) at the 9 markers, all fail.
     from simulator.analysis import figures
     from simulator.scenario import load_scenario
 
