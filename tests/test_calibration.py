@@ -9,7 +9,7 @@ noise are calibrated in tests/test_spectra.py; the r.m.s. criterion here.
 
 Fast tests: the r.m.s. criterion on Gaussian mean squares (40 000 ensembles, 0.2 s) and a small
 engine version of the calibration (12 seeds of 16 x 20 s). The full calibration on the default run
-(``bogie validate`` with no file: rk4, 64 x 60 s) is ``@pytest.mark.slow``.
+(``bogie validate`` with no file: rk4, 64 x 60 s) is ``@pytest.mark.slow``: 5 to 15 minutes.
 """
 
 import math
@@ -103,7 +103,7 @@ def test_report_states_the_amplitude_law_and_the_measured_rates():
 
 
 #: The fast engine calibration: 12 seeds of 16 x 20 s (rk4, the default scenario otherwise; nu = 93,
-#: 157 bins), right and with the wheelbase delay one sample long. About 10 s (2 x 24 runs).
+#: 157 bins), right and with the wheelbase delay one sample long: 24 runs, 7.5 s per law.
 FAST_SEEDS = range(100, 112)
 
 
@@ -136,8 +136,9 @@ SLOW_SEEDS, POWER_SEEDS = range(1000, 1200), range(2000, 2060)
 
 @pytest.fixture(scope="module")
 def default_run_calibration():
-    """Both laws on the default run. Measured runtime on the shared 2-core machine (load 1-9): random
-    430 + 249 s, deterministic 143 + 37 s (the second figure the delay and tilt runs), 15 minutes in all."""
+    """Both laws on the default run: 640 runs of 64 x 60 s (the gain needs none). Measured runtime on the shared 2-core machine:
+    305 s at load 3; 860 s at load 1-9 (random 430 + 249 s, deterministic 143 + 37 s, the second figure
+    the delay and tilt runs)."""
     out = {}
     for amplitudes in ("random", "deterministic"):
         a = cr.calibrate(SLOW_SEEDS, amplitudes, ("right", "gain"))
@@ -149,7 +150,7 @@ def default_run_calibration():
 @pytest.mark.slow
 @pytest.mark.parametrize("amplitudes", ["random", "deterministic"])
 def test_false_alarm_rates_on_the_default_run(default_run_calibration, amplitudes):
-    """200 seeds of the default run (rk4, 64 x 60 s; nu = 1583, 157 bins) per law: part of the 15-minute
+    """200 seeds of the default run (rk4, 64 x 60 s; nu = 1583, 157 bins) per law: part of the 5-15 minute
     default_run_calibration.
 
     Random amplitudes (Gaussian): every check within the binomial 99.9 % band of its stated rate over
@@ -206,7 +207,7 @@ POWER = {
 @pytest.mark.parametrize("amplitudes, error", sorted(POWER))
 def test_power_on_the_default_run(default_run_calibration, amplitudes, error):
     """Each criterion's detection rate of a stated small error (tests/calibration_runs.py) on the default
-    run, against the stated POWER within binomial bounds; part of the 15-minute default_run_calibration.
+    run, against the stated POWER within binomial bounds; part of the 5-15 minute default_run_calibration.
     Measured (rear output, detected / seeds): random: gain r.m.s. 137/200, level 200/200, bins 177/200;
     delay r.m.s. 1/60, level 58/60, bins 60/60; tilt r.m.s. 0/60, level 60/60, bins 38/60.
     Deterministic: gain 200/200, 200/200, 0/200; delay 10/60, 60/60, 60/60; tilt 1/60, 60/60, 0/60.
