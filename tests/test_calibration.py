@@ -136,9 +136,9 @@ SLOW_SEEDS, POWER_SEEDS = range(1000, 1200), range(2000, 2060)
 
 @pytest.fixture(scope="module")
 def default_run_calibration():
-    """Both laws on the default run: 640 runs of 64 x 60 s (the gain needs none). Measured runtime on the shared 2-core machine:
-    305 s at load 3; 860 s at load 1-9 (random 430 + 249 s, deterministic 143 + 37 s, the second figure
-    the delay and tilt runs)."""
+    """Both laws on the default run: 640 runs of 64 x 60 s (the gain needs none). Measured runtime on the
+    shared 2-core machine: 305 s at load 3; 860 s at load 1-9 (random 430 + 249 s, deterministic 143 +
+    37 s, the second figure the delay and tilt runs)."""
     out = {}
     for amplitudes in ("random", "deterministic"):
         a = cr.calibrate(SLOW_SEEDS, amplitudes, ("right", "gain"))
