@@ -72,7 +72,7 @@ def false_alarm_bins(M: int, p: float = 0.01, allowed: float = 0.05) -> float:
 def rms_criterion(mean_square: np.ndarray, expected: np.ndarray):
     """Criterion 1 on per-realisation mean squares (N, n_y) against the expected r.m.s. (n_y,).
 
-    Returns (rms, standard error, limit q, passed): passed where |rms - expected| <= q SE, q =
+    Returns (rms, standard error, limit q, passed): passed where ``|rms - expected| <= q SE``, q =
     :func:`t_quantile` (N); False where the standard error is not finite (N = 1).
     """
     from simulator.engine.ensemble import ensemble_statistics
