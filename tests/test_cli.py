@@ -260,3 +260,16 @@ def test_assess_refuses_a_short_record_before_running(capsys, monkeypatch):
     monkeypatch.setattr(ensemble, "run_ensemble", no_run)
     code, _, err = run(capsys, "assess", "smoke")
     assert code == 2 and "shorter than the filter's edges" in err
+
+
+def test_validate_of_a_measured_track_lets_the_psd_criteria_decide(capsys):
+    # One measured profile is one realisation: the r.m.s. criterion has no standard error and used to
+    # fail every such run, right physics or not. It is now "not applicable" (null); the level z and bin
+    # criteria decide (their failure on wrong physics: tests/test_negative_validation.py, measured track).
+    code, out, _ = run(capsys, "validate", "measured-track-example", "--json")
+    d = json.loads(out)
+    assert d["realisations"] == 1
+    assert all(c["rms_passed"] is None for c in d["outputs"].values())
+    assert code == 0 and d["passed"] is True
+    code, out, _ = run(capsys, "validate", "measured-track-example")
+    assert code == 0 and "r.m.s. criterion not applicable" in out and " n/a " in out

@@ -73,7 +73,9 @@ def rms_criterion(mean_square: np.ndarray, expected: np.ndarray):
     """Criterion 1 on per-realisation mean squares (N, n_y) against the expected r.m.s. (n_y,).
 
     Returns (rms, standard error, limit q, passed): passed where ``|rms - expected| <= q SE``, q =
-    :func:`t_quantile` (N); False where the standard error is not finite (N = 1).
+    :func:`t_quantile` (N); False where the standard error is not finite. With one realisation (a
+    measured track) there is no standard error: :func:`validate` then reports the criterion as not
+    applicable (``rms_passed`` None) and lets the PSD criteria decide.
     """
     from simulator.engine.ensemble import ensemble_statistics
 
@@ -96,13 +98,13 @@ class ChannelCheck:
     expected: float
     relative_error: float
     rms_limit: float
-    rms_passed: bool
+    rms_passed: bool | None  # None: not applicable (one realisation, no standard error)
     psd: PSDCheck | None
     detectable_rms_error: float
 
     @property
     def passed(self) -> bool:
-        return self.rms_passed and (self.psd is None or self.psd.passed)
+        return self.rms_passed is not False and (self.psd is None or self.psd.passed)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -268,7 +270,7 @@ def validate(plan: RunPlan, mean_square: np.ndarray, freqs: np.ndarray, welch_me
     channels = []
     for i, out in enumerate(plan.outputs):
         chk = compare_psd(freqs, welch_mean[i], ref[i], nu, (lo, hi))
-        ok = bool(rms_ok[i])
+        ok = bool(rms_ok[i]) if N >= 2 else None
         channels.append(ChannelCheck(
             name=out.name, unit=out.unit, simulated=float(rms[i]), standard_error=float(se[i]),
             predicted=float(predicted[i]),

@@ -115,7 +115,8 @@ def table(report) -> str:
              f"{'rms ok':>6} {'bins out':>8} {'log z':>7} {'pass':>5}"]
     for name, c in d["outputs"].items():
         lines.append(f"{label[name]:>{w}} {c['simulated']:10.5g} {c['standard_error']:9.3g} {c['expected']:10.5g} "
-                     f"{c['predicted']:10.5g} {c['relative_error']:+8.4f} {str(c['rms_passed']):>6} "
+                     f"{c['predicted']:10.5g} {c['relative_error']:+8.4f} "
+                     f"{'n/a' if c['rms_passed'] is None else str(c['rms_passed']):>6} "
                      f"{c['band_fraction_outside']:8.3f} {c['log_ratio_z']:+7.2f} {str(c['passed']):>5}")
     for name, c in d["inputs"].items():
         lines.append(f"{name:>{w}} {'':10} {'':9} {'':10} {'':10} {'':8} {'':>6} "
@@ -125,6 +126,9 @@ def table(report) -> str:
                      + ")")
     lines.append("criteria: |sim - expected| <= t(99.73 %) SE; <= 5 % of 0.5-20 Hz bins outside the 99 % "
                  "chi-square band; |log-ratio z| <= 3")
+    if d["realisations"] < 2:
+        lines.append("r.m.s. criterion not applicable: one realisation has no standard error (a measured track); "
+                     "the PSD criteria decide")
     rates = d["false_alarm_rates"]
     if rates.get("measured_deterministic_amplitudes"):
         m = rates["measured_deterministic_amplitudes"]
