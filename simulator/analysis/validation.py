@@ -13,8 +13,9 @@ false-alarm rate:
    chi-square band of nu = 36 K^2 / (19 K - 1) x N degrees of freedom; at most
    5 % of the bins may fall outside the 99 % band. Under the null hypothesis
    about 1 % do; neighbouring bins are correlated, so the false-alarm rate is
-   not a binomial tail, but the 5 % limit is many binomial standard deviations
-   away for the bin counts used (see :func:`false_alarm_bins`).
+   not a binomial tail; as one (:func:`false_alarm_bins`, reported as
+   ``psd_bins_if_independent``) it is 2e-4 for the 157 bins of the default run but
+   0.1-0.8 % for the 40-113 bins of short records (docs/calibration.md measures the rate).
 3. **PSD level**: the bias-corrected mean log ratio over those bins, as a z-score
    whose variance accounts for the correlation of neighbouring Hann bins;
    ``|z| <= 3``. False-alarm rate 0.27 %.
