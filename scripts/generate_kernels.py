@@ -643,8 +643,9 @@ def _contact(w: _Code, law: str, tag: str, y: str, a: str, yd: str, ad: str, eta
         w(f"cd_{tag} = {z} if cbig_{tag} else (({z} + 1.0) if cmid_{tag} else 1.0)", indent)
         w(f"cy0_{tag} = (PIO2 + MOREBITS) if cbig_{tag} else ((PIO4 + HALF_MOREBITS) if cmid_{tag} else 0.0)", indent)
         w(f"ct_{tag} = cn_{tag} * cn_{tag}; cs_{tag} = cd_{tag} * cd_{tag}", indent)
-        # P and Q homogeneous in (t, s) by Estrin's scheme: the step is latency-bound (the stages are a
-        # chain): Horner's nine-deep chains held this kernel at 0.44-0.51 x the linear one, Estrin 0.57-0.61 x
+        # P and Q homogeneous in (t, s) by Estrin's scheme (shorter dependency chains than Horner's):
+        # 0.44-0.51 x the linear kernel became 0.48-0.64 (median 0.56) over 20 rows of one day
+        # (docs/performance.md; two lanes per iteration, to hide latency, gained nothing more)
         w(f"ct2_{tag} = ct_{tag} * ct_{tag}; cts_{tag} = ct_{tag} * cs_{tag}; cs2_{tag} = cs_{tag} * cs_{tag}", indent)
         w(f"cpp_{tag} = (AP0 * ct2_{tag} + AP1 * cts_{tag}) * ct2_{tag} "
           f"+ (AP2 * ct2_{tag} + AP3 * cts_{tag} + AP4 * cs2_{tag}) * cs2_{tag}", indent)
