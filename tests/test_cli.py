@@ -273,3 +273,13 @@ def test_validate_of_a_measured_track_lets_the_psd_criteria_decide(capsys):
     assert code == 0 and d["passed"] is True
     code, out, _ = run(capsys, "validate", "measured-track-example")
     assert code == 0 and "r.m.s. criterion not applicable" in out and " n/a " in out
+
+
+def test_validate_report_says_what_it_wrote(capsys, tmp_path, smoke_run):
+    # issue 16: "every write says what it wrote" (validate --report wrote its plots silently)
+    rep = tmp_path / "rep"
+    code, out, _ = run(capsys, "validate", str(smoke_run), "--report", str(rep), "--format", "svg")
+    assert f"wrote {rep / 'psd.svg'}, {rep / 'rms.svg'}" in out
+    assert (rep / "psd.svg").exists() and (rep / "rms.svg").exists()
+    code, out, _ = run(capsys, "validate", str(smoke_run), "--report", str(rep), "--json")
+    assert json.loads(out)["report"] == [str(rep / "psd.png"), str(rep / "rms.png")]

@@ -153,11 +153,12 @@ def run(args) -> int:
         payload = {**report.as_dict(), "statistics_source": source, "integrity_problems": problems}
         if problems:
             payload["passed"] = False
+        text = table(report) + f"\nstatistics {source}"
         if args.report:
             from simulator.plotting import plot_validation
 
-            plot_validation(args.report, report, args.format)
-        text = table(report) + f"\nstatistics {source}"
+            payload["report"] = [str(p) for p in plot_validation(args.report, report, args.format)]
+            text += "\nwrote " + ", ".join(payload["report"])
         if problems:
             text += "\n" + "\n".join(f"INTEGRITY: {p}" for p in problems) + "\nFAILED (the file was changed after it " \
                 "was written)"
@@ -168,11 +169,13 @@ def run(args) -> int:
     scenario = resolved_scenario(args)
     plan, result, report = fresh_validation(args, scenario, getattr(args, "out", None))
     payload = {**result.as_dict(), **report.as_dict()}
+    text = table(report)
     if args.report:
         from simulator.plotting import plot_validation
 
-        plot_validation(args.report, report, args.format)
-    emit(args, payload, table(report))
+        payload["report"] = [str(p) for p in plot_validation(args.report, report, args.format)]
+        text += "\nwrote " + ", ".join(payload["report"])
+    emit(args, payload, text)
     return 0 if report.passed else 1
 
 
@@ -204,7 +207,7 @@ def _speed_sweep(args) -> int:
     if args.report:
         from simulator.plotting import plot_speed_validation
 
-        plot_speed_validation(args.report, rows, base, args.format)
+        payload["report"] = [str(plot_speed_validation(args.report, rows, base, args.format))]
     names = list(rows[0]["outputs"]) if rows else []
     label = {n: n.removeprefix("frame_acceleration_") for n in names}
     w = max([11] + [len(v) + 5 for v in label.values()])
@@ -215,5 +218,7 @@ def _speed_sweep(args) -> int:
         cells = " ".join(f"{r['outputs'][n]['simulated']:{w}.5g} {r['outputs'][n]['predicted']:{w}.5g}"
                          for n in names)
         lines.append(f"{r['speed_km_h']:6.1f} {cells}  {r['passed']}")
+    if args.report:
+        lines.append("wrote " + payload["report"][0])
     emit(args, payload, "\n".join(lines))
     return 0 if all_passed else 1
