@@ -482,3 +482,338 @@ def test_frequency_response_rejects_bad_frequencies(f):
 def test_frequency_response_keeps_its_speed():
     r = frequency_response(Y32, 40.0, [1.0, 2.0])
     assert r.speed == 40.0 and type(r.speed) is float
+
+
+# --------------------------------------------------------------------------- frequency_response: PSDs, r.m.s.
+
+from scipy.integrate import quad_vec  # noqa: E402
+from scipy.special import roots_legendre  # noqa: E402
+
+from simulator.model.frequency_response import (_quadrature, displacement_psd, effective_band,  # noqa: E402
+                                                output_psd, output_rms, rms_acceleration)
+from simulator.model.outputs import OUTPUTS  # noqa: E402
+from simulator.track.psd import get_psd  # noqa: E402
+
+#: ORE B176 alignment, high level (the paper, section 2.3): A [rad m], Omega_c, Omega_r [rad/m].
+ORE_HIGH = (6.125e-7, 0.8246, 0.0206)
+#: A parameter set whose geometry hides nothing (b, e, a, r all different from 1 and from the Y32).
+ODD = Y32.replace(b=1.31, e=0.81, a=1.42, r=0.47, gamma_e=0.16, k_x=23e6, k_y=5.5e6, c_y=17e3, m_b=4100.0)
+NAMES = [o.name for o in OUTPUTS]
+
+
+def _track_per_hz(f, V, convention):
+    """The track's one-sided PSD per Hz written out from eq. (15) and the two conventions.
+
+    S(Omega) = A Oc^2 / ((Omega^2 + Or^2)(Omega^2 + Oc^2)), G(omega) = S(omega / V) / V. In the
+    ``paper`` convention the variance is (1/pi) int_0^inf S dOmega, so the one-sided density per Hz
+    is 2 G(2 pi f) (= 2 pi G / pi); in ``one-sided`` it is int S dOmega, so 2 pi G(2 pi f).
+    """
+    A, Oc, Or = ORE_HIGH
+    Om = 2 * np.pi * np.asarray(f, dtype=float) / V
+    G = A * Oc**2 / ((Om**2 + Or**2) * (Om**2 + Oc**2)) / V
+    return {"paper": 2.0, "one-sided": 2 * np.pi}[convention] * G
+
+
+def _reference_h2(p, V, f, names):
+    """|H|^2 (n_f, n_names) of named outputs: the reference model's solve and output formulas."""
+    h = R.output_formulas(p, V, f, R.bogie(p).frequency_response(V, f))
+    return np.stack([np.abs(h[n]) ** 2 for n in names], axis=1)
+
+
+@pytest.mark.parametrize("convention", ["paper", "one-sided"])
+@pytest.mark.parametrize("outputs, names", [
+    (None, NAMES[:3]),                                     # default: the three frame accelerations
+    ("all", NAMES),
+    (["wheelset_yaw_rear"], ["wheelset_yaw_rear"]),        # one kinematic output alone
+    (["guiding_force", "frame_acceleration_rear"],         # both groups, in the order of OUTPUTS
+     ["frame_acceleration_rear", "guiding_force_front", "guiding_force_rear"]),
+])
+def test_output_psd_is_the_reference_response_times_the_track_psd(convention, outputs, names):
+    # Expected: |H|^2 of the reference model (tests/reference_model.py: its own assembly, one solve
+    # per frequency, the brief's output formulas) times the track PSD written out above, which pins
+    # the convention factors 2 and 2 pi. Tolerance: rounding of two 6x6 solves of condition < 1e6
+    # (1e-9 relative, as in test_outputs.py), absolute at 1e-9 of each column's largest value.
+    V, f = 150 / 3.6, np.array([0.3, 1.7, 2.9, 6.1, 13.0, 19.5])
+    psd = get_psd("ore-alignment", "high", convention)
+    got = output_psd(ODD, V, psd, f, outputs)
+    expected = _reference_h2(ODD, V, f, names) * _track_per_hz(f, V, convention)[:, None]
+    assert got.shape == expected.shape
+    np.testing.assert_allclose(got, expected, rtol=1e-9, atol=1e-9 * expected.max(axis=0).min())
+
+
+@pytest.mark.parametrize("convention", ["paper", "one-sided"])
+def test_displacement_psd_is_the_frame_displacement_response_times_the_track_psd(convention):
+    # The frame's lateral displacement at centre, front, rear is the reference model's frame
+    # acceleration divided by -omega^2 (f > 0 here); PSD = |H|^2 times the track PSD written out.
+    # Tolerance: rounding, as above.
+    V, f = 150 / 3.6, np.array([0.3, 2.9, 8.0, 19.5])
+    psd = get_psd("ore-alignment", "high", convention)
+    w4 = (2 * np.pi * f) ** 4
+    expected = _reference_h2(ODD, V, f, NAMES[:3]) / w4[:, None] * _track_per_hz(f, V, convention)[:, None]
+    got = displacement_psd(ODD, V, psd, f)
+    assert got.shape == (4, 3)
+    np.testing.assert_allclose(got, expected, rtol=1e-9)
+
+
+def _reference_mean_square(p, V, band, convention, names, weight=None, extra_points=()):
+    """Band integral of |H_ref|^2 S_track (times weight) by adaptive quadrature (scipy quad_vec).
+
+    Split at every mode frequency of the reference model in the band (and extra_points) so that
+    each piece is smooth; epsrel 1e-12 per piece.
+    """
+    model = R.bogie(p)
+    fd = np.abs(model.eigenvalues(V).imag) / (2 * np.pi)
+    cuts = sorted({float(x) for x in list(fd) + list(extra_points) if band[0] < x < band[1]})
+    edges = [band[0], *cuts, band[1]]
+
+    def g(f):
+        v = _reference_h2(p, V, [f], names)[0] * _track_per_hz(f, V, convention)
+        return v * (weight(f) if weight is not None else 1.0)
+
+    return sum(quad_vec(g, a, b, epsrel=1e-12, epsabs=0.0, limit=2000)[0] for a, b in zip(edges[:-1], edges[1:]))
+
+
+def _filter_gain(f):
+    """A first-order low-pass power gain |H|^2 = 1 / (1 + (f / 5 Hz)^2)."""
+    return 1.0 / (1.0 + (np.asarray(f, dtype=float) / 5.0) ** 2)
+
+
+def test_output_rms_of_every_output_with_a_filter_and_a_wavelength_band():
+    # Every output (both groups), a power weight, a wavelength band narrower than the statistics
+    # band, the one-sided convention. Expected: the effective band from its definition (a
+    # wavelength lambda is seen at V / lambda: (V / 100 m, V / 3 m) inside (0.2, 20) Hz) and the
+    # adaptive quadrature above of the reference model. Tolerance 1e-7: both quadratures are
+    # converged far below it (measured: 2e-15 here), so it flags any difference in a definition,
+    # the weight, the band or a factor.
+    V = 200 / 3.6
+    psd = get_psd("ore-alignment", "high", "one-sided")
+    got = output_rms(Y32, V, psd, (0.2, 20.0), (3.0, 100.0), "all", _filter_gain)
+    band = (V / 100.0, V / 3.0)
+    assert got.band_hz == pytest.approx(band, rel=1e-15)
+    assert [o.name for o in got.outputs] == NAMES
+    assert got.convention == "one-sided" and got.speed == V and type(got.speed) is float
+    expected = np.sqrt(_reference_mean_square(Y32, V, band, "one-sided", NAMES, _filter_gain))
+    np.testing.assert_allclose(got.rms, expected, rtol=1e-7)
+    d = got.as_dict()
+    assert list(d) == NAMES
+    for o, value in zip(OUTPUTS, got.rms):
+        assert d[o.name] == {"unit": o.unit, "rms": float(value)} and type(d[o.name]["rms"]) is float
+
+
+def test_rms_acceleration_with_a_wavelength_band():
+    # The three frame accelerations over the band the track's wavelengths (2, 60) m reach at
+    # 150 km/h inside 0-20 Hz: (V / 60, min(20, V / 2)) = (0.694, 20) Hz; paper convention.
+    # Expected and tolerance as above.
+    V = 150 / 3.6
+    psd = get_psd("ore-alignment", "high", "paper")
+    got = rms_acceleration(ODD, V, psd, (0.0, 20.0), (2.0, 60.0))
+    band = (V / 60.0, 20.0)
+    assert got.band_hz == pytest.approx(band, rel=1e-15)
+    assert got.convention == "paper" and got.speed == V
+    expected = np.sqrt(_reference_mean_square(ODD, V, band, "paper", NAMES[:3]))
+    np.testing.assert_allclose(got.rms, expected, rtol=1e-7)
+    d = got.as_dict()
+    assert list(d) == ["centre", "front", "rear"]
+    assert all(type(v) is float for v in d.values())
+    np.testing.assert_array_equal(list(d.values()), got.rms)
+
+
+@pytest.mark.parametrize("eps", [1e-3, 1e-4])
+def test_rms_acceleration_just_below_the_critical_speed(eps):
+    # Just below V_c the hunting peak's half-power bandwidth is 1.7e-3 Hz (eps = 1e-3) or 1.7e-4 Hz
+    # (1e-4), far narrower than a uniform grid over 0-20 Hz: the quadrature must find it. Expected:
+    # the reference model's adaptive quadrature with extra cuts at the reference model's own hunting
+    # frequency +- 1, 10, 100 half-bandwidths. Tolerance 1e-7: measured agreement 4e-14 and 2e-9
+    # (the narrower peak is the harder one for both quadratures).
+    Vc = critical_speed(Y32).speed
+    V = Vc * (1 - eps)
+    lam = R.bogie(Y32).eigenvalues(V)
+    k = np.argmax(lam.real)
+    fd, hbw = abs(lam[k].imag) / (2 * np.pi), -lam[k].real / (2 * np.pi)
+    cuts = [fd + s * hbw for s in (-100, -10, -1, 1, 10, 100)]
+    got = rms_acceleration(Y32, V, get_psd("ore-alignment", "high", "paper")).rms
+    expected = np.sqrt(_reference_mean_square(Y32, V, (0.0, 20.0), "paper", NAMES[:3], extra_points=cuts))
+    np.testing.assert_allclose(got, expected, rtol=1e-7)
+
+
+def test_effective_band_follows_its_definition():
+    # Docstring: a wavelength lambda is seen at V / lambda; the band shared by (lo, hi) and
+    # (V / lambda_max, V / lambda_min); 0 <= low < high < inf required.
+    assert effective_band(50.0, (0.0, 20.0), (5.0, 100.0)) == (0.5, 10.0)
+    assert effective_band(50.0, (1.0, 20.0), (1.0, 100.0)) == (1.0, 20.0)
+    assert effective_band(10.0, (0.0, 20.0)) == (0.0, 20.0)
+    for band in [(5.0, 1.0), (2.0, 2.0), (0.0, math.inf), (-1.0, 3.0), (1.0, math.nan)]:
+        with pytest.raises(InputError, match=r"must satisfy 0 <= low < high < inf"):
+            effective_band(10.0, band)
+    # Wavelengths (1, 2) m at 10 m/s are seen at 5-10 Hz: they touch (0, 5) Hz in one point only.
+    for band, wl in [((0.0, 5.0), (1.0, 2.0)), ((12.0, 20.0), (1.0, 2.0))]:
+        with pytest.raises(InputError, match=r"reach no frequency inside"):
+            effective_band(10.0, band, wl)
+
+
+def _intervals(nodes, n=10):
+    """(a, b) of each sub-interval of a composite n-point Gauss-Legendre rule, from its nodes."""
+    x = roots_legendre(n)[0]  # scipy's roots of P_10, ascending
+    g = np.sort(nodes.reshape(-1, n), axis=1)
+    half = (g[:, -1] - g[:, 0]) / (x[-1] - x[0])
+    mid = g.mean(axis=1)
+    return g, mid - half, mid + half, x
+
+
+@pytest.mark.parametrize("p, V, lo, hi", [(Y32, 1.0, 0.0, 20.0), (Y32, 70.0, 0.0, 20.0),
+                                          (ODD, 150 / 3.6, 0.7, 9.0), (Y32, 72.0, 2.0, 5.0)])
+def test_quadrature_is_composite_10_point_gauss_legendre_with_every_mode_a_breakpoint(p, V, lo, hi):
+    # Docstring of _quadrature: Gauss-Legendre with 10 nodes on sub-intervals of [lo, hi] whose
+    # breakpoints include a ladder around every mode's damped frequency. Checked against that
+    # definition: the nodes come in tens that are scipy's roots of P_10 mapped onto contiguous
+    # sub-intervals covering exactly [lo, hi], with scipy's weights; the rule then integrates
+    # f^19 exactly (rounding: 1e-13 relative; interval widths recovered from nodes near f carry an
+    # absolute rounding of ~1e-15 f, hence the absolute tolerances); every damped frequency of the reference model in
+    # (lo, hi) is a breakpoint (1e-9 Hz: the eigenvalues of the two assemblies agree to ~1e-12).
+    nodes, weights = _quadrature(p, V, lo, hi)
+    assert nodes.shape == weights.shape and nodes.size % 10 == 0
+    g, a, b, x = _intervals(nodes)
+    assert a[0] == pytest.approx(lo, abs=1e-12) and b[-1] == pytest.approx(hi, rel=1e-13)
+    np.testing.assert_allclose(a[1:], b[:-1], rtol=1e-12, atol=1e-12)
+    assert np.all(b > a)
+    np.testing.assert_allclose(g, (a + b)[:, None] / 2 + (b - a)[:, None] / 2 * x, rtol=1e-13, atol=1e-13)
+    w_ref = roots_legendre(10)[1]
+    order = np.argsort(nodes.reshape(-1, 10), axis=1)
+    np.testing.assert_allclose(np.take_along_axis(weights.reshape(-1, 10), order, axis=1),
+                               (b - a)[:, None] / 2 * w_ref, rtol=1e-12, atol=1e-14 * max(hi, 1.0))
+    assert weights.sum() == pytest.approx(hi - lo, rel=1e-13)
+    assert weights @ nodes**19 == pytest.approx((hi**20 - lo**20) / 20, rel=1e-12)
+    breaks = np.concatenate([a, b[-1:]])
+    fd = np.abs(R.bogie(p).eigenvalues(V).imag) / (2 * np.pi)
+    fd = fd[(fd > lo) & (fd < hi)]
+    assert fd.size > 0
+    for f in fd:
+        assert np.min(np.abs(breaks - f)) < 1e-9 * max(f, 1.0), f
+
+
+# --------------------------------------------------------------------------- analysis.validation criteria
+
+from simulator.analysis.validation import (THREE_SIGMA_TAIL, ChannelCheck, ValidationReport,  # noqa: E402
+                                           false_alarm_bins, rms_criterion, t_quantile)
+
+
+def test_three_sigma_tail_and_t_quantile_closed_forms():
+    # The two-sided 3-sigma tail: 2 Phi(-3) = erfc(3 / sqrt 2) = 0.0026998. Student's t has closed
+    # quantiles for 1 and 2 dof: Q(P) = tan(pi (P - 1/2)) (Cauchy) and (2P - 1) / sqrt(2 P (1 - P)),
+    # here at P = 1 - tail / 2; n realisations give n - 1 dof; fewer than 2: no quantile (inf);
+    # n -> inf: the normal quantile 3. Tolerances: rounding of scipy's t.ppf (1e-12 relative); the
+    # t(10^7 - 1) quantile exceeds 3 by ~(3^3 + 3) / (4 x 10^7) = 7.5e-7.
+    assert THREE_SIGMA_TAIL == pytest.approx(math.erfc(3 / math.sqrt(2)), rel=1e-15)
+    assert THREE_SIGMA_TAIL == pytest.approx(0.0026998, rel=1e-4)
+    P = 1 - THREE_SIGMA_TAIL / 2
+    assert t_quantile(2) == pytest.approx(math.tan(math.pi * (P - 0.5)), rel=1e-10)
+    assert t_quantile(3) == pytest.approx((2 * P - 1) / math.sqrt(2 * P * (1 - P)), rel=1e-10)
+    assert t_quantile(1) == math.inf and t_quantile(0) == math.inf
+    assert type(t_quantile(10)) is float
+    assert t_quantile(10**7) == pytest.approx(3.0 + 30 / 4e7, abs=1e-7)
+
+
+@pytest.mark.parametrize("M, p, allowed", [(157, 0.01, 0.05), (40, 0.01, 0.05), (100, 0.03, 0.1),
+                                           (20, 0.2, 0.25)])
+def test_false_alarm_bins_is_the_binomial_tail_summed_by_hand(M, p, allowed):
+    # P(more than allowed x M of M independent bins outside) = sum over k > floor(allowed M) of
+    # C(M, k) p^k (1 - p)^(M - k), summed here with exact binomial coefficients (math.comb);
+    # tolerance 1e-10: rounding of the sum against scipy's binom.sf. The docstring's 2e-4 at 157 bins.
+    k0 = math.floor(allowed * M)
+    expected = sum(math.comb(M, k) * p**k * (1 - p) ** (M - k) for k in range(k0 + 1, M + 1))
+    if (p, allowed) == (0.01, 0.05):
+        assert false_alarm_bins(M) == pytest.approx(expected, rel=1e-10)
+    assert false_alarm_bins(M, p, allowed) == pytest.approx(expected, rel=1e-10)
+    assert false_alarm_bins(M, p=p, allowed=allowed) == pytest.approx(expected, rel=1e-10)
+    if M == 157:
+        assert expected == pytest.approx(2e-4, rel=0.25)
+
+
+def test_rms_criterion_on_hand_made_mean_squares():
+    # Docstring: rms = sqrt(mean of the mean squares), SE its standard error (delta method:
+    # SE(ms) / (2 rms), SE(ms) = sample std / sqrt N), q = t_quantile(N), passed where
+    # |rms - expected| <= q SE, False where SE is not finite. Written out here for N = 4.
+    ms = np.array([[1.0, 4.0, 9.0], [1.2, 4.4, 8.0], [0.8, 3.6, 10.0], [1.0, 4.0, 9.0]])
+    mean = ms.mean(axis=0)
+    rms_ref = np.sqrt(mean)
+    se_ref = ms.std(axis=0, ddof=1) / math.sqrt(4) / (2 * rms_ref)
+    q_ref = t_quantile(4)
+    assert q_ref > 3
+    # Expected values just inside, just outside, and inside on the other side (as a list of ints
+    # where possible: converted to float).
+    expected = [rms_ref[0] + 0.999 * q_ref * se_ref[0], rms_ref[1] - 1.001 * q_ref * se_ref[1],
+                rms_ref[2] - 0.5 * q_ref * se_ref[2]]
+    rms, se, q, ok = rms_criterion(ms, expected)
+    np.testing.assert_allclose(rms, rms_ref, rtol=1e-15)
+    np.testing.assert_allclose(se, se_ref, rtol=1e-13)
+    assert q == q_ref
+    assert ok.tolist() == [True, False, True]
+    rms, se, q, ok = rms_criterion(ms[:, :1], [1])
+    assert ok.tolist() == [True]  # the expected value as an int list
+    # Zero spread: SE = 0 and rms == expected exactly: |0| <= 0 passes (the inclusive boundary).
+    rms, se, q, ok = rms_criterion(np.full((3, 1), 4.0), [2])
+    assert se.tolist() == [0.0] and ok.tolist() == [True]
+    rms, se, q, ok = rms_criterion(np.full((3, 1), 4.0), [2.0000001])
+    assert ok.tolist() == [False]
+    # One realisation: no standard error, q = inf, not passed (validate reports "not applicable").
+    rms, se, q, ok = rms_criterion(ms[:1], rms_ref)
+    assert np.isnan(se).all() and q == math.inf and ok.tolist() == [False, False, False]
+
+
+class _Chk:
+    """A stand-in for a PSDCheck: only ``passed`` and ``compared_bins`` are read here."""
+
+    def __init__(self, passed, compared_bins=157):
+        self.passed, self.compared_bins = passed, compared_bins
+
+
+def _channel(name, rms_passed, psd):
+    return ChannelCheck(name=name, unit="m/s^2", simulated=1.0, standard_error=0.1, predicted=1.0,
+                        expected=1.0, relative_error=0.0, rms_limit=3.0, rms_passed=rms_passed, psd=psd,
+                        detectable_rms_error=0.4)
+
+
+@pytest.mark.parametrize("rms_passed, psd, passed", [
+    (True, None, True), (None, None, True), (False, None, False),
+    (True, _Chk(True), True), (None, _Chk(True), True), (True, _Chk(False), False),
+    (None, _Chk(False), False), (False, _Chk(True), False),
+])
+def test_a_channel_passes_when_no_applicable_criterion_fails(rms_passed, psd, passed):
+    # ChannelCheck: rms_passed None means "not applicable" (one realisation), psd None "not checked".
+    assert _channel("c", rms_passed, psd).passed is passed
+
+
+def _report(channels, inputs, amplitudes=None):
+    return ValidationReport(tuple(channels), tuple(inputs), 8, "paper", (0.0, 20.0), (0.5, 20.0), 1024, 9,
+                            150.0, np.zeros(2), np.zeros((2, 2)), np.zeros((2, 2)), amplitudes)
+
+
+def test_a_report_passes_when_every_channel_and_every_input_passes():
+    good, bad = _channel("a", True, _Chk(True)), _channel("b", True, _Chk(False))
+    ok_in, bad_in = ("eta_front", _Chk(True)), ("eta_rear", _Chk(False))
+    assert _report([good, good], [ok_in, ok_in]).passed is True
+    assert _report([good, bad], [ok_in, ok_in]).passed is False
+    assert _report([bad, good], [ok_in, ok_in]).passed is False
+    assert _report([good, good], [ok_in, bad_in]).passed is False
+    assert _report([good, good], [bad_in, ok_in]).passed is False
+
+
+def test_false_alarm_rates_state_the_rates_and_the_measured_ones_for_deterministic_amplitudes():
+    # The module docstring's rates: 0.27 % for the r.m.s. and level tests, the binomial tail per
+    # channel's compared bins (summed by hand as above), and for deterministic amplitudes the
+    # measured rates of docs/calibration.md beside them.
+    chans = [_channel("a", True, _Chk(True, 157)), _channel("b", True, None), _channel("c", True, _Chk(True, 40))]
+    tail40 = sum(math.comb(40, k) * 0.01**k * 0.99 ** (40 - k) for k in range(3, 41))
+    for amplitudes in ("deterministic", "random", None):
+        d = _report(chans, [], amplitudes).false_alarm_rates()
+        assert d["rms"] == d["log_ratio"] == THREE_SIGMA_TAIL
+        assert set(d["psd_bins_if_independent"]) == {"a", "c"}
+        assert d["psd_bins_if_independent"]["c"] == pytest.approx(tail40, rel=1e-10)
+        assert d["amplitudes"] == amplitudes
+        assert d["stated_rates_exact"] is (amplitudes != "deterministic")
+        if amplitudes == "deterministic":
+            m = d["measured_deterministic_amplitudes"]
+            assert (m["rms"], m["log_ratio"], m["psd_bins"]) == (3e-3, 1e-6, 0.0)
+            assert m["measured_on"] == "the default run (rk4, 64 x 60 s), 200 seeds; docs/calibration.md"
+        else:
+            assert "measured_deterministic_amplitudes" not in d
