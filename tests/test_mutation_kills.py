@@ -817,3 +817,29 @@ def test_false_alarm_rates_state_the_rates_and_the_measured_ones_for_determinist
             assert m["measured_on"] == "the default run (rk4, 64 x 60 s), 200 seeds; docs/calibration.md"
         else:
             assert "measured_deterministic_amplitudes" not in d
+
+
+@pytest.mark.xfail(strict=True, reason="known: at V_c (1 - 1e-5) the r.m.s. quadrature errs by 8.9e-5 "
+                   "(docs/testing.md, 'Found'); strict, so that a fix shows")
+def test_rms_acceleration_very_close_to_the_critical_speed():
+    # At V_c (1 - 1e-5) the hunting half-bandwidth is 1.7e-5 Hz. Expected: the package's own
+    # acceleration PSD (checked against the reference model above) integrated by a much finer
+    # composite rule, 20-point Gauss-Legendre on 4001 uniform breakpoints plus a 400-point ladder
+    # out to 1e6 half-bandwidths around the reference model's hunting frequency (converged:
+    # 8001 / 800 points give the same to 1e-12; the reference model's adaptive quadrature agrees).
+    # Tolerance 1e-7, as just below V_c above.
+    from simulator.model.frequency_response import acceleration_psd
+
+    psd = get_psd("ore-alignment", "high", "paper")
+    V = critical_speed(Y32).speed * (1 - 1e-5)
+    lam = R.bogie(Y32).eigenvalues(V)
+    k = np.argmax(lam.real)
+    fd, hbw = abs(lam[k].imag) / (2 * np.pi), -lam[k].real / (2 * np.pi)
+    ladder = np.geomspace(1e-3, 1e6, 400)
+    b = np.unique(np.clip(np.concatenate([np.linspace(0.0, 20.0, 4001),
+                                          fd + hbw * np.concatenate([-ladder, [0.0], ladder])]), 0.0, 20.0))
+    x, w = roots_legendre(20)
+    mid, half = (b[1:] + b[:-1]) / 2, np.diff(b) / 2
+    nodes, weights = (mid[:, None] + half[:, None] * x).ravel(), (half[:, None] * w).ravel()
+    expected = np.sqrt(weights @ acceleration_psd(Y32, V, psd, nodes))
+    np.testing.assert_allclose(rms_acceleration(Y32, V, psd).rms, expected, rtol=1e-7)
