@@ -15,7 +15,7 @@ of limit cycles. Its lowest speed is the **nonlinear critical speed**.
   equilibrium would never leave itself): the motion stays straight until the
   straight run loses stability;
 * at every speed the bogie is integrated in windows until the amplitude
-  (the largest |y_1 - eta_1| of the front wheelset in a window) settles: it
+  (the largest ``|y_1 - eta_1|`` of the front wheelset in a window) settles: it
   changes by less than 1 % (+ 20 micrometres) between windows, or falls below
   a tenth of the threshold, or the time limit is reached;
 * the nonlinear critical speed is the lowest speed of the down branch whose
@@ -55,7 +55,7 @@ class BranchPoint:
     speed : float
         [m/s]
     amplitude_m : float
-        Largest |y_1 - eta_1| over the settled tail window [m] (inf: unbounded growth).
+        Largest ``|y_1 - eta_1|`` over the settled tail window [m] (inf: unbounded growth).
     frequency_hz : float
         Oscillation frequency over the tail (zero crossings of y_1) [Hz]; NaN when it decayed.
     flange_contact : bool

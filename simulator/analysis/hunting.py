@@ -3,7 +3,7 @@
 Rule (the project's own, ``docs/model.md``, "Hunting"): a realisation hunts
 when the lateral displacement of a wheelset relative to the track,
 d = y_i - eta_i, makes at least ``2 cycles`` consecutive half-cycles (the
-stretches between sign changes of d) whose peak |d| exceeds the threshold
+stretches between sign changes of d) whose peak ``|d|`` exceeds the threshold
 (the flange clearance delta) and whose length corresponds to a frequency
 within a factor 2 of the hunting frequency f_h (half-cycle between
 1/(4 f_h) and 1/f_h). Its onset is the start of the first such run. f_h is
@@ -52,7 +52,7 @@ class HuntingDetector:
     dt : float
         Step of the recorded chunks [s].
     threshold_m : float
-        Peak |y_i - eta_i| a half-cycle must exceed [m].
+        Peak ``|y_i - eta_i|`` a half-cycle must exceed [m].
     frequency_hz : float
         Hunting frequency f_h [Hz].
     cycles : int

@@ -10,7 +10,7 @@ creep coefficient and eta_i the alignment at that wheelset:
   F = -mu Q g(u) (xi_x, xi_y) / xi = -f h(u) (xi_x, xi_y) with h(u) = g(u)/u;
 * on wheelset i: lateral force 2 F_y minus the flange force, yaw moment 2 e F_x;
 * flange contact, a dead-band spring on d = y_i - eta_i:
-  F_flange = k_f (|d| - delta) sign(d) for |d| > delta, 0 inside the clearance.
+  F_flange = k_f (``|d|`` - delta) sign(d) for ``|d|`` > delta, 0 inside the clearance.
 
 The creep laws (:data:`CREEP_LAWS`), g(u) of the normalised creepage u:
 
@@ -90,7 +90,7 @@ def saturation_ratio(u, law: str, k_a: float = 1.0, k_s: float = 1.0) -> np.ndar
 
 
 def flange_force(d, clearance: float, stiffness: float) -> np.ndarray:
-    """Dead-band flange spring: k_f (|d| - delta) sign(d) for |d| > delta, else 0 [N].
+    """Dead-band flange spring: k_f (``|d|`` - delta) sign(d) for ``|d|`` > delta, else 0 [N].
 
     Parameters
     ----------

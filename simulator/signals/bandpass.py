@@ -64,7 +64,7 @@ class BandPass:
         return butter(self.order, [self.f_lo, self.f_hi], btype="bandpass", fs=self.fs, output="sos")
 
     def power_gain(self, f) -> np.ndarray:
-        """Power gain |H(f)|^4 of the forward-backward filter at frequencies f [Hz]."""
+        """Power gain ``|H(f)|^4`` of the forward-backward filter at frequencies f [Hz]."""
         from scipy.signal import sosfreqz
 
         f = np.atleast_1d(np.asarray(f, dtype=float))

@@ -5,12 +5,12 @@ synthesised on a grid R times coarser than the integration grid (one inverse
 FFT per realisation, R times less memory) and interpolated chunk by chunk onto
 the fine grid by a windowed sinc:
 
-    eta(x) = sum_m eta_c[m] g(x / dx_c - m),   g(t) = sinc(t) w(t / h),  |t| <= h,
+    eta(x) = sum_m eta_c[m] g(x / dx_c - m),   g(t) = sinc(t) w(t / h),  ``|t|`` <= h,
 
 w the Kaiser window of half-width h coarse samples. g(0) = 1 and g(j) = 0 at the
 other integers, so the fine samples on coarse nodes are the coarse samples
 themselves. By Poisson's formula a coarse harmonic at spatial frequency nu
-(|nu dx_c| < 1/2) becomes the harmonics nu + j / dx_c, j = 0, +-1, ..., with the
+(``|nu dx_c|`` < 1/2) becomes the harmonics nu + j / dx_c, j = 0, +-1, ..., with the
 real amplitudes G(nu dx_c + j), G the Fourier transform of g
 (:meth:`BandLimitedInterpolator.gain`): j = 0 is the track itself (G within
 1.3e-5 of 1 up to 0.3 / dx_c), the others are images above 0.7 / dx_c
@@ -30,7 +30,7 @@ import numpy as np
 BAND_FRACTION = 0.3
 #: Half-width h of the kernel [coarse samples]: 16 taps per fine sample.
 HALF_WIDTH = 8
-#: Kaiser window parameter: |G - 1| below 1.3e-5 up to 0.3 / dx_c and |G| below 1.4e-5 from 0.7 / dx_c
+#: Kaiser window parameter: ``|G - 1|`` below 1.3e-5 up to 0.3 / dx_c and ``|G|`` below 1.4e-5 from 0.7 / dx_c
 #: on (the transition 0.3 .. 0.7 / dx_c; measured by the tests).
 KAISER_BETA = 10.06
 #: Below this factor the track is synthesised on the integration grid itself (no interpolation).
@@ -40,7 +40,7 @@ IMAGES = 2
 
 
 def kernel(t) -> np.ndarray:
-    """g(t) = sinc(t) I0(beta sqrt(1 - (t/h)^2)) / I0(beta) for |t| <= h, else 0 (t in coarse samples)."""
+    """g(t) = sinc(t) I0(beta sqrt(1 - (t/h)^2)) / I0(beta) for ``|t|`` <= h, else 0 (t in coarse samples)."""
     from scipy.special import i0  # numpy's i0 is 20 times slower
 
     t = np.asarray(t, dtype=float)
@@ -97,7 +97,7 @@ class BandLimitedInterpolator:
     def gain(self, phi) -> np.ndarray:
         """G(phi) = integral g(t) exp(-2 pi i phi t) dt (real: g is even), phi in cycles per coarse sample.
 
-        Below |phi| = IMAGES + 1 from a cubic spline through :func:`exact_gain` at
+        Below ``|phi|`` = IMAGES + 1 from a cubic spline through :func:`exact_gain` at
         steps of 1/4096 (its error, below 1e-11, is checked against the quadrature in
         the tests); beyond, the quadrature itself.
         """
