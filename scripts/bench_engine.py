@@ -277,9 +277,24 @@ def bench_c_reference(L: int = 256, n_steps: int = 4000, repeat: int = 7) -> tup
 
     lib, compiler = build_c_reference()
     ptr = lambda a: None if a is None else a.ctypes.data  # noqa: E731
-    max_threads = min(2, numba.config.NUMBA_NUM_THREADS)
-    peaks = {t: fp64_peak(lib, t) for t in sorted({1, max_threads})}
+    thread_counts = sorted({1, min(2, numba.config.NUMBA_NUM_THREADS)})
+    peaks = {t: fp64_peak(lib, t) for t in thread_counts}
     rows = []
+
+    def interleaved(label, run_c, run_nb, agreement):
+        """Rows of C against numba (both ``run(threads, out, sumsq)``), best of ``repeat`` interleaved calls."""
+        found = []
+        for threads in thread_counts:
+            for keep in (False, True):
+                out = np.empty((n_steps, 3, L)) if keep else None
+                tc, tn = [], []
+                for _ in range(repeat):
+                    tc.append(_time(lambda: run_c(threads, out, np.zeros((3, L))), 1)[0])
+                    tn.append(_time(lambda: run_nb(threads, out, np.zeros((3, L))), 1)[0])
+                found.append(dict(method=label, threads=threads, outputs="history" if keep else "stats only",
+                                  c=L * n_steps / min(tc), numba=L * n_steps / min(tn), agreement=agreement))
+        return found
+
     import dataclasses
 
     for method in ("exact", "exact dense", "rk4"):
@@ -322,31 +337,17 @@ def bench_c_reference(L: int = 256, n_steps: int = 4000, repeat: int = 7) -> tup
         err = float(np.max(np.abs(sq_c / sq_nb - 1.0)))
         if not err < 1e-12:
             raise SystemExit(f"{method}: C and numba disagree ({err:.3g} relative): not the same algorithm")
-        for threads in sorted({1, max_threads}):
-            for keep in (False, True):
-                out = np.empty((n_steps, 3, L)) if keep else None
-                tc, tn = [], []
-                for _ in range(repeat):
-                    tc.append(_time(lambda: run_c(threads, out, np.zeros((3, L))), 1)[0])
-                    tn.append(_time(lambda: run_nb(threads, out, np.zeros((3, L))), 1)[0])
-                rows.append(dict(method=method, threads=threads, outputs="history" if keep else "stats only",
-                                 c=L * n_steps / min(tc), numba=L * n_steps / min(tn), agreement=err))
+        rows += interleaved(method, run_c, run_nb, err)
         if method == "rk4":
             eta3 = 3.0 * eta
             model = NonlinearModel(Y32, V_KMH / 3.6, Contact("vermeulen-johnson", flange_contact=True), disc.dt,
                                    resolve_outputs(None))
             model.advance(eta3, n_a, np.zeros((12, L)), 10)
-            for threads in sorted({1, max_threads}):
-                for keep in (False, True):
-                    out = np.empty((n_steps, 3, L)) if keep else None
-                    tc, tn = [], []
-                    for _ in range(repeat):
-                        tc.append(_time(lambda: run_c(threads, out, np.zeros((3, L))), 1)[0])
-                        tn.append(_time(lambda: model.advance(eta3, n_a, np.zeros((12, L)), n_steps, out=out,
-                                                              threads=threads), 1)[0])
-                    rows.append(dict(method="rk4 nonlinear (vj)", threads=threads,
-                                     outputs="history" if keep else "stats only",
-                                     c=L * n_steps / min(tc), numba=L * n_steps / min(tn), agreement=None))
+
+            def run_vj(threads, out, sq):
+                model.advance(eta3, n_a, np.zeros((12, L)), n_steps, out=out, threads=threads)
+
+            rows += interleaved("rk4 nonlinear (vj)", run_c, run_vj, None)
     return rows, peaks, compiler
 
 
