@@ -140,7 +140,6 @@ def plot_validation(directory, report, fmt: str = "png", title: bool = False) ->
 
     out = Path(directory)
     out.mkdir(parents=True, exist_ok=True)
-    lo, hi = chi2_band(report.nu)
     f = report.freqs
     sel = (f >= report.psd_band_hz[0]) & (f <= report.psd_band_hz[1])
     names = [c.name for c in report.channels] + [n for n, _ in report.inputs]
@@ -155,13 +154,16 @@ def plot_validation(directory, report, fmt: str = "png", title: bool = False) ->
         ax, axr = axes[row]
         ref = report.reference[row][sel]
         est = report.estimate[row][sel]
+        # the check's own band and its bins (the notch bins it excludes are not marked)
+        lo, hi = chk.band if chk is not None else chi2_band(report.nu)
+        compared = ~np.isin(f[sel], chk.excluded_frequencies) if chk is not None else np.ones(sel.sum(), bool)
         ax.fill_between(f[sel], lo * ref, hi * ref, color="0.8", lw=0, label="99 % chi-square band")
         ax.semilogy(f[sel], ref, "-", color="0.0", lw=0.9, label="frequency domain (window-smoothed)")
         ax.semilogy(f[sel], est, "--", color="0.45", lw=1.1, zorder=3, label="ensemble Welch estimate")
         axr.axhspan(lo, hi, color="0.8", lw=0)
         axr.axhline(1.0, color="0.0", lw=0.9)
         axr.plot(f[sel], est / ref, "-", color="0.3", lw=0.7, zorder=3)
-        outside = (est < lo * ref) | (est > hi * ref)
+        outside = compared & ((est < lo * ref) | (est > hi * ref))
         axr.plot(f[sel][outside], (est / ref)[outside], "x", color="0.0", ms=3.5, zorder=4,
                  label="bins outside the band")
         axr.set_ylim(min(0.8 * lo, 0.95), max(1.2 * hi, 1.05))

@@ -162,6 +162,10 @@ def test_validation_plot_shows_the_ratio_against_the_band(tmp_path, captured, ca
         ratio = [ln for ln in ax_ratio.get_lines() if ln.get_linestyle() == "-" and len(ln.get_xdata()) == sel.sum()]
         np.testing.assert_allclose(ratio[0].get_ydata(), report.estimate[row][sel] / report.reference[row][sel],
                                    rtol=1e-15)
+        # the bins marked outside are the check's own: as many as its fraction says
+        chk = (report.channels[row].psd if row < len(report.channels) else report.inputs[row - len(report.channels)][1])
+        marked = [ln for ln in ax_ratio.get_lines() if ln.get_marker() == "x"][0]
+        assert len(marked.get_xdata()) == round(chk.fraction_outside * chk.compared_bins)
         span = ax_ratio.patches[0]  # axhspan: a rectangle from y = lo, of height hi - lo
         assert span.get_y() == pytest.approx(lo, rel=1e-12)
         assert span.get_y() + span.get_height() == pytest.approx(hi, rel=1e-12)
