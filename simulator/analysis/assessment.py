@@ -306,17 +306,19 @@ def assess_speed(scenario, speed_m_s: float, methods=("simplified", "normal"), *
     if not linear:  # did each realisation hunt (and at what frequency)?
         detector = HuntingDetector.for_plan(plan)
         consumers.append(detector)
-    if linear:  # the band is the linear model's: a record too short is refused before the run
-        _record_geometry(hunting_frequency(s.vehicle, speed_m_s), keeper, plan, st, speed_m_s)
+    f0, source = hunting_frequency(s.vehicle, speed_m_s), "the linear model's slowest-decaying mode"
+    # the linear model's band is known now: a record too short for it is refused before the run
+    geometry = _record_geometry(f0, keeper, plan, st, speed_m_s) if linear else None
     result = run_ensemble(plan, consumers, threads=threads, progress=progress, interrupted=interrupted)
     dt = keeper.dt
     hunting = detector.summary(result.completed)["hunting"] if detector is not None else None
-    f0, source = hunting_frequency(s.vehicle, speed_m_s), "the linear model's slowest-decaying mode"
     if hunting is not None and hunting["hunted"] > 0:
         rows = hunting["hunted_realisations"]
         f0 = dominant_frequency(keeper.records[rows, 0, :], dt)
         source = f"measured: peak of the Welch PSD of {names[0]} over the {len(rows)} realisations that hunted"
-    band, edge, n_edge, window_s, step_s, record_s = _record_geometry(f0, keeper, plan, st, speed_m_s)
+    if geometry is None:  # nonlinear: the band around the frequency found
+        geometry = _record_geometry(f0, keeper, plan, st, speed_m_s)
+    band, edge, n_edge, window_s, step_s, record_s = geometry
     n = keeper.records.shape[-1]
     gain = lambda f: band.power_gain(f) * keeper.decimator.power_gain(f)  # noqa: E731
     criteria = {}

@@ -107,16 +107,16 @@ def run(args) -> int:
     else:
         eta = np.concatenate(list(filter_profiles(psd, args.dx, n, realisation_seeds(seed, args.realisations))),
                              axis=0).T
+    if args.plot:
+        from simulator.plotting import plot_track_psd
+
+        plot_track_psd(args.plot, eta, args.dx, psd, lam if method == "spectral" else None)
     if out is None:  # --json alone: the profiles on stdout
         payload = dict(meta, x_m=x.tolist(), eta_m=eta.tolist(), profiles=int(eta.shape[0]), samples=n,
-                       units={"x_m": "m", "eta_m": "m"})
+                       units={"x_m": "m", "eta_m": "m"}, plot=args.plot)
         if args.quality:
             payload.update(_quality(psd)[0])
         emit(args, payload, "")
-        if args.plot:
-            from simulator.plotting import plot_track_psd
-
-            plot_track_psd(args.plot, eta, args.dx, psd, lam if method == "spectral" else None)
         return 0
     if out.suffix.lower() == ".csv":
         from simulator.io.tabular import write_csv
@@ -128,10 +128,6 @@ def run(args) -> int:
         from simulator.io.curves import write_profiles
 
         write_profiles(out, x, eta, meta, force=args.force)
-    if args.plot:
-        from simulator.plotting import plot_track_psd
-
-        plot_track_psd(args.plot, eta, args.dx, psd, lam if method == "spectral" else None)
     written = (f"wrote {eta.shape[0]} profile(s) of {n} samples ({args.length:g} m, dx = {args.dx:g} m, "
                f"{method}, {psd.name} {psd.level}, convention '{psd.convention}') to {out}"
                + (f", and their PSD plot to {args.plot}" if args.plot else ""))
