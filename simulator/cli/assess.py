@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from simulator.cli.common import common_options, emit, parse_speeds, resolved_scenario, simulation_options
+from simulator.io.files import FIGURE_FORMATS
 
 
 def register(sub, name):
@@ -18,7 +19,7 @@ def register(sub, name):
     p.add_argument("--out", metavar="FILE.h5",
                    help="write the sliding-r.m.s. records (format bogie-hunting-assessment) and the figure FILE.png "
                         "(or --format)")
-    p.add_argument("--format", choices=("png", "pdf", "svg"), default="png", help="figure format with --out")
+    p.add_argument("--format", choices=FIGURE_FORMATS, default="png", help="figure format with --out")
     p.add_argument("--force", action="store_true", help="with --out: overwrite existing files")
     p.add_argument("--per-realisation", action="store_true",
                    help="with --json: each realisation's largest sliding r.m.s., its signal and position")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from simulator.cli.common import common_options, emit, parse_speeds, resolved_scenario
+from simulator.io.files import FIGURE_FORMATS
 
 
 def register(sub, name):
@@ -19,7 +20,7 @@ def register(sub, name):
                    help="width of the final bracket of the nonlinear critical speed in km/h (default 0.5)")
     p.add_argument("--out", metavar="FILE.h5",
                    help="write the diagram (format bogie-hunting-bifurcation) and its figure FILE.png (or --format)")
-    p.add_argument("--format", choices=("png", "pdf", "svg"), default="png", help="figure format with --out")
+    p.add_argument("--format", choices=FIGURE_FORMATS, default="png", help="figure format with --out")
     p.add_argument("--force", action="store_true", help="with --out: overwrite existing files")
     return p
 

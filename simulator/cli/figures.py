@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 from simulator.cli.common import common_options, emit
+from simulator.io.files import FIGURE_FORMATS
 
 
 def register(sub, name):
     p = sub.add_parser(name, help="reproduce Figs. 3-12 of the paper and a root locus (image files)")
     common_options(p, speed=False, out=False)
     p.add_argument("--out", metavar="DIR", default="figures", help="directory for the images (default: figures)")
-    p.add_argument("--format", choices=("png", "pdf", "svg"), default="png",
+    p.add_argument("--format", choices=FIGURE_FORMATS, default="png",
                    help="image format (default png, 300 dpi; pdf and svg are vector)")
     p.add_argument("--titles", action="store_true",
                    help="draw each figure's title and caption into the image (default: none, for a paper's "

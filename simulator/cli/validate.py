@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from simulator.cli.common import common_options, emit, parse_speeds, simulation_options
+from simulator.io.files import FIGURE_FORMATS
 
 
 def register(sub, name):
@@ -12,7 +13,7 @@ def register(sub, name):
     p.add_argument("--report", metavar="DIR",
                    help="write plots to DIR: psd (each PSD with its 99 %% chi-square band, and estimate / reference "
                         "against the band), rms; with --speeds speed_sweep")
-    p.add_argument("--format", choices=("png", "pdf", "svg"), default="png",
+    p.add_argument("--format", choices=FIGURE_FORMATS, default="png",
                    help="format of the --report plots (default png, 300 dpi)")
     p.add_argument("--speeds", metavar="START:STOP:STEP",
                    help="km/h, inclusive: validate at each speed (points at or above V_c are skipped)")
