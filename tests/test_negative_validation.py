@@ -176,13 +176,14 @@ def _measured_plan(seed=4):
 
 
 def test_measured_track_right_model_passes_its_psd_criteria():
-    # One realisation: the r.m.s. criterion has no standard error (N = 1) and is always False on a
+    # One realisation: the r.m.s. criterion has no standard error (N = 1) and is not applicable on a
     # measured track, so the path's validation is its PSD criteria (positive control of the next test).
     plan = _measured_plan()
     _, report, _ = run_and_validate(plan)
     assert all(c.psd.passed for c in report.channels), report.as_dict()
     assert all(chk.passed for _, chk in report.inputs)
-    assert not any(c.rms_passed for c in report.channels)  # N = 1: no standard error
+    assert all(c.rms_passed is None for c in report.channels)  # N = 1: no standard error
+    assert report.passed
 
 
 def test_measured_track_wrong_model_fails(wrong_engine):
