@@ -625,39 +625,40 @@ def _contact(w: _Code, law: str, tag: str, y: str, a: str, yd: str, ad: str, eta
         w(f"lat{tag} = -f2 * cxy_{tag} - cfl_{tag}", indent)
         w(f"yaw{tag} = -f2e * cxx_{tag}", indent)
         return
-    w(f"cu_{tag} = fmq * math.sqrt(cxx_{tag} * cxx_{tag} + cxy_{tag} * cxy_{tag})", indent)
     if law == "vermeulen-johnson":
+        w(f"cu_{tag} = fmq * math.sqrt(cxx_{tag} * cxx_{tag} + cxy_{tag} * cxy_{tag})", indent)
         # g = u - u^2/3 + u^3/27 below 3, 1 beyond: h = g/u
         w(f"ch_{tag} = 1.0 - cu_{tag} * THIRD + cu_{tag} * cu_{tag} * NINTH_THIRD if cu_{tag} < 3.0 else 1.0 / cu_{tag}", indent)
     else:  # polach: eps = (pi/4) u, h = (k_A / (1 + (k_A eps)^2) + k_S atan(k_S eps)/(k_S eps)) / 2
-        w(f"ce_{tag} = QUARTER_PI * cu_{tag}", indent)
-        w(f"cza_{tag} = pka * ce_{tag}; czs_{tag} = pks * ce_{tag}", indent)
-        # h = (k_A / (1 + za^2) + k_S arctan(zs)/zs) / 2 with one division: arctan as Cephes' atan (range
-        # reduction x = n/d to |x| <= 0.66, y0 + x + x^3 P(x^2)/Q(x^2), relative error ~1e-16), its rational
-        # part evaluated homogeneously in (n^2, d^2) and put over one denominator with 1 + za^2 and zs.
-        # Branch-free (selects), so the lane loop vectorises: math.atan (a libm call) kept it scalar, 0.3 x
-        # the linear kernel's speed; four divisions instead of one, 0.42 x.
+        # h = (k_A / (1 + za^2) + k_S arctan(zs)/zs) / 2 with one division: arctan by range reduction
+        # to x = n/d, |x| <= tan(pi/8) (Cephes' three ranges, its middle one narrowed from 0.66), then
+        # y0 + x (1 + w P(w)/Q(w)), w = x^2, P, Q of degree 3 (ATAN_P, ATAN_Q; within 4 ulp of
+        # math.atan, tests/test_nonlinear.py), evaluated homogeneously in (n^2, d^2) and put over one
+        # denominator with 1 + za^2 and zs; below tan(pi/8) n = zs cancels (n1 = 1, z1 = 1), so zs = 0
+        # needs no branch. Branch-free (selects), so the lane loop vectorises: math.atan (a libm call)
+        # kept it scalar, 0.3 x the linear kernel's speed; four divisions instead of one, 0.42 x; Cephes'
+        # degrees 4/5 by Horner's scheme 0.44-0.51 x, by Estrin's 0.48-0.64 x; this form, see
+        # docs/performance.md (halving the angle twice by square roots instead of selects: no faster).
+        # kza, kzs: (pi/4) f/(mu Q) k_A, k_S; hka, hks: k_A/2, k_S/2.
         z = f"czs_{tag}"
-        w(f"cbig_{tag} = {z} > T3P8; cmid_{tag} = {z} > 0.66", indent)
+        w(f"cxi_{tag} = math.sqrt(cxx_{tag} * cxx_{tag} + cxy_{tag} * cxy_{tag})", indent)
+        w(f"cza_{tag} = kza * cxi_{tag}; {z} = kzs * cxi_{tag}", indent)
+        w(f"cbig_{tag} = {z} > T3P8; cmid_{tag} = {z} > TP8", indent)
         w(f"cn_{tag} = -1.0 if cbig_{tag} else (({z} - 1.0) if cmid_{tag} else {z})", indent)
         w(f"cd_{tag} = {z} if cbig_{tag} else (({z} + 1.0) if cmid_{tag} else 1.0)", indent)
-        w(f"cy0_{tag} = (PIO2 + MOREBITS) if cbig_{tag} else ((PIO4 + HALF_MOREBITS) if cmid_{tag} else 0.0)", indent)
+        w(f"cy0_{tag} = PIO2 if cbig_{tag} else (PIO4 if cmid_{tag} else 0.0)", indent)
+        w(f"cn1_{tag} = cn_{tag} if cmid_{tag} else 1.0; cz1_{tag} = {z} if cmid_{tag} else 1.0", indent)
         w(f"ct_{tag} = cn_{tag} * cn_{tag}; cs_{tag} = cd_{tag} * cd_{tag}", indent)
-        # P and Q homogeneous in (t, s) by Estrin's scheme (shorter dependency chains than Horner's):
-        # 0.44-0.51 x the linear kernel became 0.48-0.64 (median 0.56) over 20 rows of one day
-        # (docs/performance.md; two lanes per iteration, to hide latency, gained nothing more)
-        w(f"ct2_{tag} = ct_{tag} * ct_{tag}; cts_{tag} = ct_{tag} * cs_{tag}; cs2_{tag} = cs_{tag} * cs_{tag}", indent)
-        w(f"cpp_{tag} = (AP0 * ct2_{tag} + AP1 * cts_{tag}) * ct2_{tag} "
-          f"+ (AP2 * ct2_{tag} + AP3 * cts_{tag} + AP4 * cs2_{tag}) * cs2_{tag}", indent)
-        w(f"cqq_{tag} = (ct_{tag} * ct2_{tag} + AQ0 * ct2_{tag} * cs_{tag} + AQ1 * cts_{tag} * cs_{tag}) * ct2_{tag} "
-          f"+ (AQ2 * ct2_{tag} + AQ3 * cts_{tag} + AQ4 * cs2_{tag}) * (cs2_{tag} * cs_{tag})", indent)
-        # arctan(zs)/zs = an/ad (its series 1 - zs^2/3 below 1e-4)
-        w(f"csmall_{tag} = {z} < 1e-4", indent)
-        w(f"can_{tag} = (1.0 - {z} * {z} * THIRD) if csmall_{tag} else "
-          f"(cy0_{tag} * cd_{tag} * cqq_{tag} + cn_{tag} * (cqq_{tag} + ct_{tag} * cpp_{tag}))", indent)
-        w(f"cad_{tag} = 1.0 if csmall_{tag} else cd_{tag} * cqq_{tag} * {z}", indent)
+        w(f"ct2_{tag} = ct_{tag} * ct_{tag}; cs2_{tag} = cs_{tag} * cs_{tag}", indent)
+        w(f"cpp_{tag} = (ATAN_P0 * cs_{tag} + ATAN_P1 * ct_{tag}) * cs2_{tag} "
+          f"+ (ATAN_P2 * cs_{tag} + ATAN_P3 * ct_{tag}) * ct2_{tag}", indent)
+        w(f"cqq_{tag} = ((cs_{tag} + ATAN_Q1 * ct_{tag}) * cs2_{tag} "
+          f"+ (ATAN_Q2 * cs_{tag} + ATAN_Q3 * ct_{tag}) * ct2_{tag}) * cs_{tag}", indent)
+        # arctan(zs)/zs = can/cad
+        w(f"can_{tag} = cy0_{tag} * cd_{tag} * cqq_{tag} + cn1_{tag} * (cqq_{tag} + ct_{tag} * cpp_{tag})", indent)
+        w(f"cad_{tag} = cd_{tag} * cqq_{tag} * cz1_{tag}", indent)
         w(f"c1z_{tag} = 1.0 + cza_{tag} * cza_{tag}", indent)
-        w(f"ch_{tag} = 0.5 * (pka * cad_{tag} + pks * can_{tag} * c1z_{tag}) / (c1z_{tag} * cad_{tag})", indent)
+        w(f"ch_{tag} = (hka * cad_{tag} + hks * can_{tag} * c1z_{tag}) / (c1z_{tag} * cad_{tag})", indent)
     w(f"lat{tag} = -f2 * ch_{tag} * cxy_{tag} - cfl_{tag}", indent)
     w(f"yaw{tag} = -f2e * ch_{tag} * cxx_{tag}", indent)
 
@@ -677,30 +678,32 @@ SUSPENSION_NONZERO = %s
 THIRD = 1.0 / 3.0
 NINTH_THIRD = 1.0 / 27.0
 QUARTER_PI = 0.25 * math.pi
-# Cephes atan (double): tan(3 pi/8), pi/2, pi/4, the low bits of pi/2, P and Q
+# arctan by Cephes' range reduction (tan(3 pi/8), tan(pi/8), pi/2, pi/4), then on |x| <= tan(pi/8)
+# arctan x = x (1 + w P(w) / Q(w)), w = x^2: P, Q of degree 3 (Q(0) = 1), fitted for this project
+# (least squares on the relative error of arctan, Loeb's reweighting; 5.1e-16 on the reduced range)
 T3P8 = 2.41421356237309504880
+TP8 = 0.41421356237309504880
 PIO2 = 1.57079632679489661923
 PIO4 = 7.85398163397448309616e-1
-MOREBITS = 6.123233995736765886130e-17
-HALF_MOREBITS = 0.5 * MOREBITS
-AP0, AP1, AP2, AP3, AP4 = (-8.750608600031904122785e-1, -1.615753718733365076637e1, -7.500855792314704667340e1,
-                           -1.228866684490136173410e2, -6.485021904942025371773e1)
-AQ0, AQ1, AQ2, AQ3, AQ4 = (2.485846490142306297962e1, 1.650270098316988542046e2, 4.328810604912902668951e2,
-                           4.853903996359136964868e2, 1.945506571482613964425e2)
+ATAN_P0, ATAN_P1, ATAN_P2, ATAN_P3 = (-0.3333333333331273, -0.3876873084883148, -0.09782529993088593,
+                                      -0.0009281316626099974)
+ATAN_Q1, ATAN_Q2, ATAN_Q3 = (1.76306192536776, 0.9227416316518791, 0.1341646050109196)
 
 
 @njit(**_JIT)
-def vector_atan(z):
-    """The kernels' branch-free arctan (Cephes) of z >= 0, for its test against math.atan."""
+def vector_atan_over_z(z):
+    """arctan(z) / z, z >= 0 (z < 1e30), as the Polach kernel writes it, for its test against math.atan."""
     big = z > T3P8
-    mid = z > 0.66
-    xr = -1.0 / z if big else (((z - 1.0) / (z + 1.0)) if mid else z)
+    mid = z > TP8
+    n = -1.0 if big else ((z - 1.0) if mid else z)
+    d = z if big else ((z + 1.0) if mid else 1.0)
     y0 = PIO2 if big else (PIO4 if mid else 0.0)
-    mb = MOREBITS if big else (HALF_MOREBITS if mid else 0.0)
-    zz = xr * xr
-    pp = (((AP0 * zz + AP1) * zz + AP2) * zz + AP3) * zz + AP4
-    qq = ((((zz + AQ0) * zz + AQ1) * zz + AQ2) * zz + AQ3) * zz + AQ4
-    return y0 + ((xr * (zz * pp / qq) + xr) + mb)''') % (repr(SUSPENSION_NONZERO),))
+    n1 = n if mid else 1.0
+    z1 = z if mid else 1.0
+    t = n * n; s = d * d; t2 = t * t; s2 = s * s
+    pp = (ATAN_P0 * s + ATAN_P1 * t) * s2 + (ATAN_P2 * s + ATAN_P3 * t) * t2
+    qq = ((s + ATAN_Q1 * t) * s2 + (ATAN_Q2 * s + ATAN_Q3 * t) * t2) * s
+    return (y0 * d * qq + n1 * (qq + t * pp)) / (d * qq * z1)''') % (repr(SUSPENSION_NONZERO),))
     w("")
     w("@njit(**_JIT)")
     w(f"def _nl_rk4_block_{name}(blk, x, eta, n_a, n_steps, ka, ca, cp, r, dt, out, states, sumsq, vmax, "
@@ -726,6 +729,8 @@ def vector_atan(z):
         w("; ".join(f"k{i}_{j} = ka[{i}, {j}]; v{i}_{j} = ca[{i}, {j}]" for j in cols), 1)
     w("f2 = cp[0]; f2e = cp[1]; fmq = cp[2]; ee = cp[3]; iv = cp[4]; ger = cp[5]", 1)
     w("pka = cp[6]; pks = cp[7]; delta = cp[8]; kf = cp[9]; im0 = cp[10]; ii0 = cp[11]", 1)
+    if law == "polach":
+        w("kza = QUARTER_PI * fmq * pka; kzs = QUARTER_PI * fmq * pks; hka = 0.5 * pka; hks = 0.5 * pks", 1)
     w("h = dt; h2 = 0.5 * dt; h6 = dt / 6.0", 1)
     w("for k in range(n_steps):", 1)
     w("ef0 = eta[2 * k + n_a, l0:l0 + LANES]", 2)

@@ -51,6 +51,23 @@ def test_creep_laws_have_the_linear_slope_and_the_adhesion_limit():
     np.testing.assert_allclose(flange_force([-0.01, -0.0075, 0.0, 0.008], 0.0075, 1e7), [-25000.0, 0.0, 0.0, 5000.0],
                                rtol=1e-14)
 
+def test_the_polach_kernels_arctan_agrees_with_libm():
+    # The Polach kernel's arctan(z)/z (its own range reduction and rational fit, generated into
+    # _kernels.py) against math.atan, which shares no code with it, over 0 and 1e-10..1e29 (all
+    # three reduction ranges and both sides of their edges tan(pi/8), tan(3 pi/8)). Bound: the
+    # fit's 5.1e-16 on the reduced range plus about 4 roundings of 1.1e-16 in the reduction and
+    # the final products and division, 1e-15; measured 8.9e-16 (4 ulp). Any coefficient of P or Q
+    # off by 1e-7 relative fails it (by 6e-14 for ATAN_P3, the least sensitive; checked).
+    from simulator.engine._kernels import TP8, T3P8, vector_atan_over_z
+
+    z = np.r_[np.logspace(-10, 29, 4001), np.linspace(1e-3, 5.0, 4001),
+              np.nextafter(TP8, [0, 1]), np.nextafter(T3P8, [0, 10])]
+    got = np.array([vector_atan_over_z(v) for v in z]) * z
+    want = np.array([math.atan(v) for v in z])
+    assert np.max(np.abs(got / want - 1.0)) < 1e-15
+    assert vector_atan_over_z(0.0) == 1.0  # the limit, without a branch for it
+
+
 
 @pytest.mark.parametrize("kwargs, fragment", [
     ({"friction_coefficient": 0.0}, "friction_coefficient"),

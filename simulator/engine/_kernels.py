@@ -1225,30 +1225,32 @@ SUSPENSION_NONZERO = ((0, 0), (0, 2), (0, 4), (1, 1), (1, 2), (1, 3), (1, 4), (1
 THIRD = 1.0 / 3.0
 NINTH_THIRD = 1.0 / 27.0
 QUARTER_PI = 0.25 * math.pi
-# Cephes atan (double): tan(3 pi/8), pi/2, pi/4, the low bits of pi/2, P and Q
+# arctan by Cephes' range reduction (tan(3 pi/8), tan(pi/8), pi/2, pi/4), then on |x| <= tan(pi/8)
+# arctan x = x (1 + w P(w) / Q(w)), w = x^2: P, Q of degree 3 (Q(0) = 1), fitted for this project
+# (least squares on the relative error of arctan, Loeb's reweighting; 5.1e-16 on the reduced range)
 T3P8 = 2.41421356237309504880
+TP8 = 0.41421356237309504880
 PIO2 = 1.57079632679489661923
 PIO4 = 7.85398163397448309616e-1
-MOREBITS = 6.123233995736765886130e-17
-HALF_MOREBITS = 0.5 * MOREBITS
-AP0, AP1, AP2, AP3, AP4 = (-8.750608600031904122785e-1, -1.615753718733365076637e1, -7.500855792314704667340e1,
-                           -1.228866684490136173410e2, -6.485021904942025371773e1)
-AQ0, AQ1, AQ2, AQ3, AQ4 = (2.485846490142306297962e1, 1.650270098316988542046e2, 4.328810604912902668951e2,
-                           4.853903996359136964868e2, 1.945506571482613964425e2)
+ATAN_P0, ATAN_P1, ATAN_P2, ATAN_P3 = (-0.3333333333331273, -0.3876873084883148, -0.09782529993088593,
+                                      -0.0009281316626099974)
+ATAN_Q1, ATAN_Q2, ATAN_Q3 = (1.76306192536776, 0.9227416316518791, 0.1341646050109196)
 
 
 @njit(**_JIT)
-def vector_atan(z):
-    """The kernels' branch-free arctan (Cephes) of z >= 0, for its test against math.atan."""
+def vector_atan_over_z(z):
+    """arctan(z) / z, z >= 0 (z < 1e30), as the Polach kernel writes it, for its test against math.atan."""
     big = z > T3P8
-    mid = z > 0.66
-    xr = -1.0 / z if big else (((z - 1.0) / (z + 1.0)) if mid else z)
+    mid = z > TP8
+    n = -1.0 if big else ((z - 1.0) if mid else z)
+    d = z if big else ((z + 1.0) if mid else 1.0)
     y0 = PIO2 if big else (PIO4 if mid else 0.0)
-    mb = MOREBITS if big else (HALF_MOREBITS if mid else 0.0)
-    zz = xr * xr
-    pp = (((AP0 * zz + AP1) * zz + AP2) * zz + AP3) * zz + AP4
-    qq = ((((zz + AQ0) * zz + AQ1) * zz + AQ2) * zz + AQ3) * zz + AQ4
-    return y0 + ((xr * (zz * pp / qq) + xr) + mb)
+    n1 = n if mid else 1.0
+    z1 = z if mid else 1.0
+    t = n * n; s = d * d; t2 = t * t; s2 = s * s
+    pp = (ATAN_P0 * s + ATAN_P1 * t) * s2 + (ATAN_P2 * s + ATAN_P3 * t) * t2
+    qq = ((s + ATAN_Q1 * t) * s2 + (ATAN_Q2 * s + ATAN_Q3 * t) * t2) * s
+    return (y0 * d * qq + n1 * (qq + t * pp)) / (d * qq * z1)
 
 @njit(**_JIT)
 def _nl_rk4_block_linear(blk, x, eta, n_a, n_steps, ka, ca, cp, r, dt, out, states, sumsq, vmax, want_out, want_states, want_vmax, inv_v):
@@ -1747,6 +1749,7 @@ def _nl_rk4_block_polach(blk, x, eta, n_a, n_steps, ka, ca, cp, r, dt, out, stat
     k5_1 = ka[5, 1]; v5_1 = ca[5, 1]; k5_5 = ka[5, 5]; v5_5 = ca[5, 5]
     f2 = cp[0]; f2e = cp[1]; fmq = cp[2]; ee = cp[3]; iv = cp[4]; ger = cp[5]
     pka = cp[6]; pks = cp[7]; delta = cp[8]; kf = cp[9]; im0 = cp[10]; ii0 = cp[11]
+    kza = QUARTER_PI * fmq * pka; kzs = QUARTER_PI * fmq * pks; hka = 0.5 * pka; hks = 0.5 * pks
     h = dt; h2 = 0.5 * dt; h6 = dt / 6.0
     for k in range(n_steps):
         ef0 = eta[2 * k + n_a, l0:l0 + LANES]
@@ -1777,44 +1780,42 @@ def _nl_rk4_block_polach(blk, x, eta, n_a, n_steps, ka, ca, cp, r, dt, out, stat
             cdd_f1 = q2 - uf0
             cxx_f1 = ee * v3 * iv + ger * cdd_f1
             cfl_f1 = math.copysign(kf * max(abs(cdd_f1) - delta, 0.0), cdd_f1)
-            cu_f1 = fmq * math.sqrt(cxx_f1 * cxx_f1 + cxy_f1 * cxy_f1)
-            ce_f1 = QUARTER_PI * cu_f1
-            cza_f1 = pka * ce_f1; czs_f1 = pks * ce_f1
-            cbig_f1 = czs_f1 > T3P8; cmid_f1 = czs_f1 > 0.66
+            cxi_f1 = math.sqrt(cxx_f1 * cxx_f1 + cxy_f1 * cxy_f1)
+            cza_f1 = kza * cxi_f1; czs_f1 = kzs * cxi_f1
+            cbig_f1 = czs_f1 > T3P8; cmid_f1 = czs_f1 > TP8
             cn_f1 = -1.0 if cbig_f1 else ((czs_f1 - 1.0) if cmid_f1 else czs_f1)
             cd_f1 = czs_f1 if cbig_f1 else ((czs_f1 + 1.0) if cmid_f1 else 1.0)
-            cy0_f1 = (PIO2 + MOREBITS) if cbig_f1 else ((PIO4 + HALF_MOREBITS) if cmid_f1 else 0.0)
+            cy0_f1 = PIO2 if cbig_f1 else (PIO4 if cmid_f1 else 0.0)
+            cn1_f1 = cn_f1 if cmid_f1 else 1.0; cz1_f1 = czs_f1 if cmid_f1 else 1.0
             ct_f1 = cn_f1 * cn_f1; cs_f1 = cd_f1 * cd_f1
-            ct2_f1 = ct_f1 * ct_f1; cts_f1 = ct_f1 * cs_f1; cs2_f1 = cs_f1 * cs_f1
-            cpp_f1 = (AP0 * ct2_f1 + AP1 * cts_f1) * ct2_f1 + (AP2 * ct2_f1 + AP3 * cts_f1 + AP4 * cs2_f1) * cs2_f1
-            cqq_f1 = (ct_f1 * ct2_f1 + AQ0 * ct2_f1 * cs_f1 + AQ1 * cts_f1 * cs_f1) * ct2_f1 + (AQ2 * ct2_f1 + AQ3 * cts_f1 + AQ4 * cs2_f1) * (cs2_f1 * cs_f1)
-            csmall_f1 = czs_f1 < 1e-4
-            can_f1 = (1.0 - czs_f1 * czs_f1 * THIRD) if csmall_f1 else (cy0_f1 * cd_f1 * cqq_f1 + cn_f1 * (cqq_f1 + ct_f1 * cpp_f1))
-            cad_f1 = 1.0 if csmall_f1 else cd_f1 * cqq_f1 * czs_f1
+            ct2_f1 = ct_f1 * ct_f1; cs2_f1 = cs_f1 * cs_f1
+            cpp_f1 = (ATAN_P0 * cs_f1 + ATAN_P1 * ct_f1) * cs2_f1 + (ATAN_P2 * cs_f1 + ATAN_P3 * ct_f1) * ct2_f1
+            cqq_f1 = ((cs_f1 + ATAN_Q1 * ct_f1) * cs2_f1 + (ATAN_Q2 * cs_f1 + ATAN_Q3 * ct_f1) * ct2_f1) * cs_f1
+            can_f1 = cy0_f1 * cd_f1 * cqq_f1 + cn1_f1 * (cqq_f1 + ct_f1 * cpp_f1)
+            cad_f1 = cd_f1 * cqq_f1 * cz1_f1
             c1z_f1 = 1.0 + cza_f1 * cza_f1
-            ch_f1 = 0.5 * (pka * cad_f1 + pks * can_f1 * c1z_f1) / (c1z_f1 * cad_f1)
+            ch_f1 = (hka * cad_f1 + hks * can_f1 * c1z_f1) / (c1z_f1 * cad_f1)
             latf1 = -f2 * ch_f1 * cxy_f1 - cfl_f1
             yawf1 = -f2e * ch_f1 * cxx_f1
             cxy_r1 = v4 * iv - q5
             cdd_r1 = q4 - ur0
             cxx_r1 = ee * v5 * iv + ger * cdd_r1
             cfl_r1 = math.copysign(kf * max(abs(cdd_r1) - delta, 0.0), cdd_r1)
-            cu_r1 = fmq * math.sqrt(cxx_r1 * cxx_r1 + cxy_r1 * cxy_r1)
-            ce_r1 = QUARTER_PI * cu_r1
-            cza_r1 = pka * ce_r1; czs_r1 = pks * ce_r1
-            cbig_r1 = czs_r1 > T3P8; cmid_r1 = czs_r1 > 0.66
+            cxi_r1 = math.sqrt(cxx_r1 * cxx_r1 + cxy_r1 * cxy_r1)
+            cza_r1 = kza * cxi_r1; czs_r1 = kzs * cxi_r1
+            cbig_r1 = czs_r1 > T3P8; cmid_r1 = czs_r1 > TP8
             cn_r1 = -1.0 if cbig_r1 else ((czs_r1 - 1.0) if cmid_r1 else czs_r1)
             cd_r1 = czs_r1 if cbig_r1 else ((czs_r1 + 1.0) if cmid_r1 else 1.0)
-            cy0_r1 = (PIO2 + MOREBITS) if cbig_r1 else ((PIO4 + HALF_MOREBITS) if cmid_r1 else 0.0)
+            cy0_r1 = PIO2 if cbig_r1 else (PIO4 if cmid_r1 else 0.0)
+            cn1_r1 = cn_r1 if cmid_r1 else 1.0; cz1_r1 = czs_r1 if cmid_r1 else 1.0
             ct_r1 = cn_r1 * cn_r1; cs_r1 = cd_r1 * cd_r1
-            ct2_r1 = ct_r1 * ct_r1; cts_r1 = ct_r1 * cs_r1; cs2_r1 = cs_r1 * cs_r1
-            cpp_r1 = (AP0 * ct2_r1 + AP1 * cts_r1) * ct2_r1 + (AP2 * ct2_r1 + AP3 * cts_r1 + AP4 * cs2_r1) * cs2_r1
-            cqq_r1 = (ct_r1 * ct2_r1 + AQ0 * ct2_r1 * cs_r1 + AQ1 * cts_r1 * cs_r1) * ct2_r1 + (AQ2 * ct2_r1 + AQ3 * cts_r1 + AQ4 * cs2_r1) * (cs2_r1 * cs_r1)
-            csmall_r1 = czs_r1 < 1e-4
-            can_r1 = (1.0 - czs_r1 * czs_r1 * THIRD) if csmall_r1 else (cy0_r1 * cd_r1 * cqq_r1 + cn_r1 * (cqq_r1 + ct_r1 * cpp_r1))
-            cad_r1 = 1.0 if csmall_r1 else cd_r1 * cqq_r1 * czs_r1
+            ct2_r1 = ct_r1 * ct_r1; cs2_r1 = cs_r1 * cs_r1
+            cpp_r1 = (ATAN_P0 * cs_r1 + ATAN_P1 * ct_r1) * cs2_r1 + (ATAN_P2 * cs_r1 + ATAN_P3 * ct_r1) * ct2_r1
+            cqq_r1 = ((cs_r1 + ATAN_Q1 * ct_r1) * cs2_r1 + (ATAN_Q2 * cs_r1 + ATAN_Q3 * ct_r1) * ct2_r1) * cs_r1
+            can_r1 = cy0_r1 * cd_r1 * cqq_r1 + cn1_r1 * (cqq_r1 + ct_r1 * cpp_r1)
+            cad_r1 = cd_r1 * cqq_r1 * cz1_r1
             c1z_r1 = 1.0 + cza_r1 * cza_r1
-            ch_r1 = 0.5 * (pka * cad_r1 + pks * can_r1 * c1z_r1) / (c1z_r1 * cad_r1)
+            ch_r1 = (hka * cad_r1 + hks * can_r1 * c1z_r1) / (c1z_r1 * cad_r1)
             latr1 = -f2 * ch_r1 * cxy_r1 - cfl_r1
             yawr1 = -f2e * ch_r1 * cxx_r1
             a1_0 = k0_0 * q0 + k0_2 * q2 + k0_4 * q4 + v0_0 * v0 + v0_2 * v2 + v0_4 * v4
@@ -1856,44 +1857,42 @@ def _nl_rk4_block_polach(blk, x, eta, n_a, n_steps, ka, ca, cp, r, dt, out, stat
             cdd_f2 = Q2_2 - ufh
             cxx_f2 = ee * V2_3 * iv + ger * cdd_f2
             cfl_f2 = math.copysign(kf * max(abs(cdd_f2) - delta, 0.0), cdd_f2)
-            cu_f2 = fmq * math.sqrt(cxx_f2 * cxx_f2 + cxy_f2 * cxy_f2)
-            ce_f2 = QUARTER_PI * cu_f2
-            cza_f2 = pka * ce_f2; czs_f2 = pks * ce_f2
-            cbig_f2 = czs_f2 > T3P8; cmid_f2 = czs_f2 > 0.66
+            cxi_f2 = math.sqrt(cxx_f2 * cxx_f2 + cxy_f2 * cxy_f2)
+            cza_f2 = kza * cxi_f2; czs_f2 = kzs * cxi_f2
+            cbig_f2 = czs_f2 > T3P8; cmid_f2 = czs_f2 > TP8
             cn_f2 = -1.0 if cbig_f2 else ((czs_f2 - 1.0) if cmid_f2 else czs_f2)
             cd_f2 = czs_f2 if cbig_f2 else ((czs_f2 + 1.0) if cmid_f2 else 1.0)
-            cy0_f2 = (PIO2 + MOREBITS) if cbig_f2 else ((PIO4 + HALF_MOREBITS) if cmid_f2 else 0.0)
+            cy0_f2 = PIO2 if cbig_f2 else (PIO4 if cmid_f2 else 0.0)
+            cn1_f2 = cn_f2 if cmid_f2 else 1.0; cz1_f2 = czs_f2 if cmid_f2 else 1.0
             ct_f2 = cn_f2 * cn_f2; cs_f2 = cd_f2 * cd_f2
-            ct2_f2 = ct_f2 * ct_f2; cts_f2 = ct_f2 * cs_f2; cs2_f2 = cs_f2 * cs_f2
-            cpp_f2 = (AP0 * ct2_f2 + AP1 * cts_f2) * ct2_f2 + (AP2 * ct2_f2 + AP3 * cts_f2 + AP4 * cs2_f2) * cs2_f2
-            cqq_f2 = (ct_f2 * ct2_f2 + AQ0 * ct2_f2 * cs_f2 + AQ1 * cts_f2 * cs_f2) * ct2_f2 + (AQ2 * ct2_f2 + AQ3 * cts_f2 + AQ4 * cs2_f2) * (cs2_f2 * cs_f2)
-            csmall_f2 = czs_f2 < 1e-4
-            can_f2 = (1.0 - czs_f2 * czs_f2 * THIRD) if csmall_f2 else (cy0_f2 * cd_f2 * cqq_f2 + cn_f2 * (cqq_f2 + ct_f2 * cpp_f2))
-            cad_f2 = 1.0 if csmall_f2 else cd_f2 * cqq_f2 * czs_f2
+            ct2_f2 = ct_f2 * ct_f2; cs2_f2 = cs_f2 * cs_f2
+            cpp_f2 = (ATAN_P0 * cs_f2 + ATAN_P1 * ct_f2) * cs2_f2 + (ATAN_P2 * cs_f2 + ATAN_P3 * ct_f2) * ct2_f2
+            cqq_f2 = ((cs_f2 + ATAN_Q1 * ct_f2) * cs2_f2 + (ATAN_Q2 * cs_f2 + ATAN_Q3 * ct_f2) * ct2_f2) * cs_f2
+            can_f2 = cy0_f2 * cd_f2 * cqq_f2 + cn1_f2 * (cqq_f2 + ct_f2 * cpp_f2)
+            cad_f2 = cd_f2 * cqq_f2 * cz1_f2
             c1z_f2 = 1.0 + cza_f2 * cza_f2
-            ch_f2 = 0.5 * (pka * cad_f2 + pks * can_f2 * c1z_f2) / (c1z_f2 * cad_f2)
+            ch_f2 = (hka * cad_f2 + hks * can_f2 * c1z_f2) / (c1z_f2 * cad_f2)
             latf2 = -f2 * ch_f2 * cxy_f2 - cfl_f2
             yawf2 = -f2e * ch_f2 * cxx_f2
             cxy_r2 = V2_4 * iv - Q2_5
             cdd_r2 = Q2_4 - urh
             cxx_r2 = ee * V2_5 * iv + ger * cdd_r2
             cfl_r2 = math.copysign(kf * max(abs(cdd_r2) - delta, 0.0), cdd_r2)
-            cu_r2 = fmq * math.sqrt(cxx_r2 * cxx_r2 + cxy_r2 * cxy_r2)
-            ce_r2 = QUARTER_PI * cu_r2
-            cza_r2 = pka * ce_r2; czs_r2 = pks * ce_r2
-            cbig_r2 = czs_r2 > T3P8; cmid_r2 = czs_r2 > 0.66
+            cxi_r2 = math.sqrt(cxx_r2 * cxx_r2 + cxy_r2 * cxy_r2)
+            cza_r2 = kza * cxi_r2; czs_r2 = kzs * cxi_r2
+            cbig_r2 = czs_r2 > T3P8; cmid_r2 = czs_r2 > TP8
             cn_r2 = -1.0 if cbig_r2 else ((czs_r2 - 1.0) if cmid_r2 else czs_r2)
             cd_r2 = czs_r2 if cbig_r2 else ((czs_r2 + 1.0) if cmid_r2 else 1.0)
-            cy0_r2 = (PIO2 + MOREBITS) if cbig_r2 else ((PIO4 + HALF_MOREBITS) if cmid_r2 else 0.0)
+            cy0_r2 = PIO2 if cbig_r2 else (PIO4 if cmid_r2 else 0.0)
+            cn1_r2 = cn_r2 if cmid_r2 else 1.0; cz1_r2 = czs_r2 if cmid_r2 else 1.0
             ct_r2 = cn_r2 * cn_r2; cs_r2 = cd_r2 * cd_r2
-            ct2_r2 = ct_r2 * ct_r2; cts_r2 = ct_r2 * cs_r2; cs2_r2 = cs_r2 * cs_r2
-            cpp_r2 = (AP0 * ct2_r2 + AP1 * cts_r2) * ct2_r2 + (AP2 * ct2_r2 + AP3 * cts_r2 + AP4 * cs2_r2) * cs2_r2
-            cqq_r2 = (ct_r2 * ct2_r2 + AQ0 * ct2_r2 * cs_r2 + AQ1 * cts_r2 * cs_r2) * ct2_r2 + (AQ2 * ct2_r2 + AQ3 * cts_r2 + AQ4 * cs2_r2) * (cs2_r2 * cs_r2)
-            csmall_r2 = czs_r2 < 1e-4
-            can_r2 = (1.0 - czs_r2 * czs_r2 * THIRD) if csmall_r2 else (cy0_r2 * cd_r2 * cqq_r2 + cn_r2 * (cqq_r2 + ct_r2 * cpp_r2))
-            cad_r2 = 1.0 if csmall_r2 else cd_r2 * cqq_r2 * czs_r2
+            ct2_r2 = ct_r2 * ct_r2; cs2_r2 = cs_r2 * cs_r2
+            cpp_r2 = (ATAN_P0 * cs_r2 + ATAN_P1 * ct_r2) * cs2_r2 + (ATAN_P2 * cs_r2 + ATAN_P3 * ct_r2) * ct2_r2
+            cqq_r2 = ((cs_r2 + ATAN_Q1 * ct_r2) * cs2_r2 + (ATAN_Q2 * cs_r2 + ATAN_Q3 * ct_r2) * ct2_r2) * cs_r2
+            can_r2 = cy0_r2 * cd_r2 * cqq_r2 + cn1_r2 * (cqq_r2 + ct_r2 * cpp_r2)
+            cad_r2 = cd_r2 * cqq_r2 * cz1_r2
             c1z_r2 = 1.0 + cza_r2 * cza_r2
-            ch_r2 = 0.5 * (pka * cad_r2 + pks * can_r2 * c1z_r2) / (c1z_r2 * cad_r2)
+            ch_r2 = (hka * cad_r2 + hks * can_r2 * c1z_r2) / (c1z_r2 * cad_r2)
             latr2 = -f2 * ch_r2 * cxy_r2 - cfl_r2
             yawr2 = -f2e * ch_r2 * cxx_r2
             a2_0 = k0_0 * Q2_0 + k0_2 * Q2_2 + k0_4 * Q2_4 + v0_0 * V2_0 + v0_2 * V2_2 + v0_4 * V2_4
@@ -1913,44 +1912,42 @@ def _nl_rk4_block_polach(blk, x, eta, n_a, n_steps, ka, ca, cp, r, dt, out, stat
             cdd_f3 = Q3_2 - ufh
             cxx_f3 = ee * V3_3 * iv + ger * cdd_f3
             cfl_f3 = math.copysign(kf * max(abs(cdd_f3) - delta, 0.0), cdd_f3)
-            cu_f3 = fmq * math.sqrt(cxx_f3 * cxx_f3 + cxy_f3 * cxy_f3)
-            ce_f3 = QUARTER_PI * cu_f3
-            cza_f3 = pka * ce_f3; czs_f3 = pks * ce_f3
-            cbig_f3 = czs_f3 > T3P8; cmid_f3 = czs_f3 > 0.66
+            cxi_f3 = math.sqrt(cxx_f3 * cxx_f3 + cxy_f3 * cxy_f3)
+            cza_f3 = kza * cxi_f3; czs_f3 = kzs * cxi_f3
+            cbig_f3 = czs_f3 > T3P8; cmid_f3 = czs_f3 > TP8
             cn_f3 = -1.0 if cbig_f3 else ((czs_f3 - 1.0) if cmid_f3 else czs_f3)
             cd_f3 = czs_f3 if cbig_f3 else ((czs_f3 + 1.0) if cmid_f3 else 1.0)
-            cy0_f3 = (PIO2 + MOREBITS) if cbig_f3 else ((PIO4 + HALF_MOREBITS) if cmid_f3 else 0.0)
+            cy0_f3 = PIO2 if cbig_f3 else (PIO4 if cmid_f3 else 0.0)
+            cn1_f3 = cn_f3 if cmid_f3 else 1.0; cz1_f3 = czs_f3 if cmid_f3 else 1.0
             ct_f3 = cn_f3 * cn_f3; cs_f3 = cd_f3 * cd_f3
-            ct2_f3 = ct_f3 * ct_f3; cts_f3 = ct_f3 * cs_f3; cs2_f3 = cs_f3 * cs_f3
-            cpp_f3 = (AP0 * ct2_f3 + AP1 * cts_f3) * ct2_f3 + (AP2 * ct2_f3 + AP3 * cts_f3 + AP4 * cs2_f3) * cs2_f3
-            cqq_f3 = (ct_f3 * ct2_f3 + AQ0 * ct2_f3 * cs_f3 + AQ1 * cts_f3 * cs_f3) * ct2_f3 + (AQ2 * ct2_f3 + AQ3 * cts_f3 + AQ4 * cs2_f3) * (cs2_f3 * cs_f3)
-            csmall_f3 = czs_f3 < 1e-4
-            can_f3 = (1.0 - czs_f3 * czs_f3 * THIRD) if csmall_f3 else (cy0_f3 * cd_f3 * cqq_f3 + cn_f3 * (cqq_f3 + ct_f3 * cpp_f3))
-            cad_f3 = 1.0 if csmall_f3 else cd_f3 * cqq_f3 * czs_f3
+            ct2_f3 = ct_f3 * ct_f3; cs2_f3 = cs_f3 * cs_f3
+            cpp_f3 = (ATAN_P0 * cs_f3 + ATAN_P1 * ct_f3) * cs2_f3 + (ATAN_P2 * cs_f3 + ATAN_P3 * ct_f3) * ct2_f3
+            cqq_f3 = ((cs_f3 + ATAN_Q1 * ct_f3) * cs2_f3 + (ATAN_Q2 * cs_f3 + ATAN_Q3 * ct_f3) * ct2_f3) * cs_f3
+            can_f3 = cy0_f3 * cd_f3 * cqq_f3 + cn1_f3 * (cqq_f3 + ct_f3 * cpp_f3)
+            cad_f3 = cd_f3 * cqq_f3 * cz1_f3
             c1z_f3 = 1.0 + cza_f3 * cza_f3
-            ch_f3 = 0.5 * (pka * cad_f3 + pks * can_f3 * c1z_f3) / (c1z_f3 * cad_f3)
+            ch_f3 = (hka * cad_f3 + hks * can_f3 * c1z_f3) / (c1z_f3 * cad_f3)
             latf3 = -f2 * ch_f3 * cxy_f3 - cfl_f3
             yawf3 = -f2e * ch_f3 * cxx_f3
             cxy_r3 = V3_4 * iv - Q3_5
             cdd_r3 = Q3_4 - urh
             cxx_r3 = ee * V3_5 * iv + ger * cdd_r3
             cfl_r3 = math.copysign(kf * max(abs(cdd_r3) - delta, 0.0), cdd_r3)
-            cu_r3 = fmq * math.sqrt(cxx_r3 * cxx_r3 + cxy_r3 * cxy_r3)
-            ce_r3 = QUARTER_PI * cu_r3
-            cza_r3 = pka * ce_r3; czs_r3 = pks * ce_r3
-            cbig_r3 = czs_r3 > T3P8; cmid_r3 = czs_r3 > 0.66
+            cxi_r3 = math.sqrt(cxx_r3 * cxx_r3 + cxy_r3 * cxy_r3)
+            cza_r3 = kza * cxi_r3; czs_r3 = kzs * cxi_r3
+            cbig_r3 = czs_r3 > T3P8; cmid_r3 = czs_r3 > TP8
             cn_r3 = -1.0 if cbig_r3 else ((czs_r3 - 1.0) if cmid_r3 else czs_r3)
             cd_r3 = czs_r3 if cbig_r3 else ((czs_r3 + 1.0) if cmid_r3 else 1.0)
-            cy0_r3 = (PIO2 + MOREBITS) if cbig_r3 else ((PIO4 + HALF_MOREBITS) if cmid_r3 else 0.0)
+            cy0_r3 = PIO2 if cbig_r3 else (PIO4 if cmid_r3 else 0.0)
+            cn1_r3 = cn_r3 if cmid_r3 else 1.0; cz1_r3 = czs_r3 if cmid_r3 else 1.0
             ct_r3 = cn_r3 * cn_r3; cs_r3 = cd_r3 * cd_r3
-            ct2_r3 = ct_r3 * ct_r3; cts_r3 = ct_r3 * cs_r3; cs2_r3 = cs_r3 * cs_r3
-            cpp_r3 = (AP0 * ct2_r3 + AP1 * cts_r3) * ct2_r3 + (AP2 * ct2_r3 + AP3 * cts_r3 + AP4 * cs2_r3) * cs2_r3
-            cqq_r3 = (ct_r3 * ct2_r3 + AQ0 * ct2_r3 * cs_r3 + AQ1 * cts_r3 * cs_r3) * ct2_r3 + (AQ2 * ct2_r3 + AQ3 * cts_r3 + AQ4 * cs2_r3) * (cs2_r3 * cs_r3)
-            csmall_r3 = czs_r3 < 1e-4
-            can_r3 = (1.0 - czs_r3 * czs_r3 * THIRD) if csmall_r3 else (cy0_r3 * cd_r3 * cqq_r3 + cn_r3 * (cqq_r3 + ct_r3 * cpp_r3))
-            cad_r3 = 1.0 if csmall_r3 else cd_r3 * cqq_r3 * czs_r3
+            ct2_r3 = ct_r3 * ct_r3; cs2_r3 = cs_r3 * cs_r3
+            cpp_r3 = (ATAN_P0 * cs_r3 + ATAN_P1 * ct_r3) * cs2_r3 + (ATAN_P2 * cs_r3 + ATAN_P3 * ct_r3) * ct2_r3
+            cqq_r3 = ((cs_r3 + ATAN_Q1 * ct_r3) * cs2_r3 + (ATAN_Q2 * cs_r3 + ATAN_Q3 * ct_r3) * ct2_r3) * cs_r3
+            can_r3 = cy0_r3 * cd_r3 * cqq_r3 + cn1_r3 * (cqq_r3 + ct_r3 * cpp_r3)
+            cad_r3 = cd_r3 * cqq_r3 * cz1_r3
             c1z_r3 = 1.0 + cza_r3 * cza_r3
-            ch_r3 = 0.5 * (pka * cad_r3 + pks * can_r3 * c1z_r3) / (c1z_r3 * cad_r3)
+            ch_r3 = (hka * cad_r3 + hks * can_r3 * c1z_r3) / (c1z_r3 * cad_r3)
             latr3 = -f2 * ch_r3 * cxy_r3 - cfl_r3
             yawr3 = -f2e * ch_r3 * cxx_r3
             a3_0 = k0_0 * Q3_0 + k0_2 * Q3_2 + k0_4 * Q3_4 + v0_0 * V3_0 + v0_2 * V3_2 + v0_4 * V3_4
@@ -1970,44 +1967,42 @@ def _nl_rk4_block_polach(blk, x, eta, n_a, n_steps, ka, ca, cp, r, dt, out, stat
             cdd_f4 = Q4_2 - uf1
             cxx_f4 = ee * V4_3 * iv + ger * cdd_f4
             cfl_f4 = math.copysign(kf * max(abs(cdd_f4) - delta, 0.0), cdd_f4)
-            cu_f4 = fmq * math.sqrt(cxx_f4 * cxx_f4 + cxy_f4 * cxy_f4)
-            ce_f4 = QUARTER_PI * cu_f4
-            cza_f4 = pka * ce_f4; czs_f4 = pks * ce_f4
-            cbig_f4 = czs_f4 > T3P8; cmid_f4 = czs_f4 > 0.66
+            cxi_f4 = math.sqrt(cxx_f4 * cxx_f4 + cxy_f4 * cxy_f4)
+            cza_f4 = kza * cxi_f4; czs_f4 = kzs * cxi_f4
+            cbig_f4 = czs_f4 > T3P8; cmid_f4 = czs_f4 > TP8
             cn_f4 = -1.0 if cbig_f4 else ((czs_f4 - 1.0) if cmid_f4 else czs_f4)
             cd_f4 = czs_f4 if cbig_f4 else ((czs_f4 + 1.0) if cmid_f4 else 1.0)
-            cy0_f4 = (PIO2 + MOREBITS) if cbig_f4 else ((PIO4 + HALF_MOREBITS) if cmid_f4 else 0.0)
+            cy0_f4 = PIO2 if cbig_f4 else (PIO4 if cmid_f4 else 0.0)
+            cn1_f4 = cn_f4 if cmid_f4 else 1.0; cz1_f4 = czs_f4 if cmid_f4 else 1.0
             ct_f4 = cn_f4 * cn_f4; cs_f4 = cd_f4 * cd_f4
-            ct2_f4 = ct_f4 * ct_f4; cts_f4 = ct_f4 * cs_f4; cs2_f4 = cs_f4 * cs_f4
-            cpp_f4 = (AP0 * ct2_f4 + AP1 * cts_f4) * ct2_f4 + (AP2 * ct2_f4 + AP3 * cts_f4 + AP4 * cs2_f4) * cs2_f4
-            cqq_f4 = (ct_f4 * ct2_f4 + AQ0 * ct2_f4 * cs_f4 + AQ1 * cts_f4 * cs_f4) * ct2_f4 + (AQ2 * ct2_f4 + AQ3 * cts_f4 + AQ4 * cs2_f4) * (cs2_f4 * cs_f4)
-            csmall_f4 = czs_f4 < 1e-4
-            can_f4 = (1.0 - czs_f4 * czs_f4 * THIRD) if csmall_f4 else (cy0_f4 * cd_f4 * cqq_f4 + cn_f4 * (cqq_f4 + ct_f4 * cpp_f4))
-            cad_f4 = 1.0 if csmall_f4 else cd_f4 * cqq_f4 * czs_f4
+            ct2_f4 = ct_f4 * ct_f4; cs2_f4 = cs_f4 * cs_f4
+            cpp_f4 = (ATAN_P0 * cs_f4 + ATAN_P1 * ct_f4) * cs2_f4 + (ATAN_P2 * cs_f4 + ATAN_P3 * ct_f4) * ct2_f4
+            cqq_f4 = ((cs_f4 + ATAN_Q1 * ct_f4) * cs2_f4 + (ATAN_Q2 * cs_f4 + ATAN_Q3 * ct_f4) * ct2_f4) * cs_f4
+            can_f4 = cy0_f4 * cd_f4 * cqq_f4 + cn1_f4 * (cqq_f4 + ct_f4 * cpp_f4)
+            cad_f4 = cd_f4 * cqq_f4 * cz1_f4
             c1z_f4 = 1.0 + cza_f4 * cza_f4
-            ch_f4 = 0.5 * (pka * cad_f4 + pks * can_f4 * c1z_f4) / (c1z_f4 * cad_f4)
+            ch_f4 = (hka * cad_f4 + hks * can_f4 * c1z_f4) / (c1z_f4 * cad_f4)
             latf4 = -f2 * ch_f4 * cxy_f4 - cfl_f4
             yawf4 = -f2e * ch_f4 * cxx_f4
             cxy_r4 = V4_4 * iv - Q4_5
             cdd_r4 = Q4_4 - ur1
             cxx_r4 = ee * V4_5 * iv + ger * cdd_r4
             cfl_r4 = math.copysign(kf * max(abs(cdd_r4) - delta, 0.0), cdd_r4)
-            cu_r4 = fmq * math.sqrt(cxx_r4 * cxx_r4 + cxy_r4 * cxy_r4)
-            ce_r4 = QUARTER_PI * cu_r4
-            cza_r4 = pka * ce_r4; czs_r4 = pks * ce_r4
-            cbig_r4 = czs_r4 > T3P8; cmid_r4 = czs_r4 > 0.66
+            cxi_r4 = math.sqrt(cxx_r4 * cxx_r4 + cxy_r4 * cxy_r4)
+            cza_r4 = kza * cxi_r4; czs_r4 = kzs * cxi_r4
+            cbig_r4 = czs_r4 > T3P8; cmid_r4 = czs_r4 > TP8
             cn_r4 = -1.0 if cbig_r4 else ((czs_r4 - 1.0) if cmid_r4 else czs_r4)
             cd_r4 = czs_r4 if cbig_r4 else ((czs_r4 + 1.0) if cmid_r4 else 1.0)
-            cy0_r4 = (PIO2 + MOREBITS) if cbig_r4 else ((PIO4 + HALF_MOREBITS) if cmid_r4 else 0.0)
+            cy0_r4 = PIO2 if cbig_r4 else (PIO4 if cmid_r4 else 0.0)
+            cn1_r4 = cn_r4 if cmid_r4 else 1.0; cz1_r4 = czs_r4 if cmid_r4 else 1.0
             ct_r4 = cn_r4 * cn_r4; cs_r4 = cd_r4 * cd_r4
-            ct2_r4 = ct_r4 * ct_r4; cts_r4 = ct_r4 * cs_r4; cs2_r4 = cs_r4 * cs_r4
-            cpp_r4 = (AP0 * ct2_r4 + AP1 * cts_r4) * ct2_r4 + (AP2 * ct2_r4 + AP3 * cts_r4 + AP4 * cs2_r4) * cs2_r4
-            cqq_r4 = (ct_r4 * ct2_r4 + AQ0 * ct2_r4 * cs_r4 + AQ1 * cts_r4 * cs_r4) * ct2_r4 + (AQ2 * ct2_r4 + AQ3 * cts_r4 + AQ4 * cs2_r4) * (cs2_r4 * cs_r4)
-            csmall_r4 = czs_r4 < 1e-4
-            can_r4 = (1.0 - czs_r4 * czs_r4 * THIRD) if csmall_r4 else (cy0_r4 * cd_r4 * cqq_r4 + cn_r4 * (cqq_r4 + ct_r4 * cpp_r4))
-            cad_r4 = 1.0 if csmall_r4 else cd_r4 * cqq_r4 * czs_r4
+            ct2_r4 = ct_r4 * ct_r4; cs2_r4 = cs_r4 * cs_r4
+            cpp_r4 = (ATAN_P0 * cs_r4 + ATAN_P1 * ct_r4) * cs2_r4 + (ATAN_P2 * cs_r4 + ATAN_P3 * ct_r4) * ct2_r4
+            cqq_r4 = ((cs_r4 + ATAN_Q1 * ct_r4) * cs2_r4 + (ATAN_Q2 * cs_r4 + ATAN_Q3 * ct_r4) * ct2_r4) * cs_r4
+            can_r4 = cy0_r4 * cd_r4 * cqq_r4 + cn1_r4 * (cqq_r4 + ct_r4 * cpp_r4)
+            cad_r4 = cd_r4 * cqq_r4 * cz1_r4
             c1z_r4 = 1.0 + cza_r4 * cza_r4
-            ch_r4 = 0.5 * (pka * cad_r4 + pks * can_r4 * c1z_r4) / (c1z_r4 * cad_r4)
+            ch_r4 = (hka * cad_r4 + hks * can_r4 * c1z_r4) / (c1z_r4 * cad_r4)
             latr4 = -f2 * ch_r4 * cxy_r4 - cfl_r4
             yawr4 = -f2e * ch_r4 * cxx_r4
             a4_0 = k0_0 * Q4_0 + k0_2 * Q4_2 + k0_4 * Q4_4 + v0_0 * V4_0 + v0_2 * V4_2 + v0_4 * V4_4
