@@ -68,6 +68,25 @@ def test_the_polach_kernels_arctan_agrees_with_libm():
     assert vector_atan_over_z(0.0) == 1.0  # the limit, without a branch for it
 
 
+def test_the_kernels_arctan_coefficients_come_from_their_fit(monkeypatch):
+    # ATAN_P, ATAN_Q in the generated kernels are the output of scripts/fit_atan_rational.py
+    # (deterministic linear algebra): the same to 1e-12 relative (LAPACK's last bits may differ
+    # between machines), so a coefficient wrong in any of its first 12 digits fails.
+    import pathlib
+    import sys
+
+    from simulator.engine import _kernels as K
+
+    monkeypatch.syspath_prepend(str(pathlib.Path(__file__).resolve().parents[1] / "scripts"))
+    from fit_atan_rational import fit
+
+    a, b, err = fit(3, 3)
+    np.testing.assert_allclose(a, [K.ATAN_P0, K.ATAN_P1, K.ATAN_P2, K.ATAN_P3], rtol=1e-12)
+    np.testing.assert_allclose(b, [K.ATAN_Q1, K.ATAN_Q2, K.ATAN_Q3], rtol=1e-12)
+    assert err < 6e-16  # the fit's own error on the reduced range (5.1e-16), bounding the test above
+    sys.modules.pop("fit_atan_rational", None)
+
+
 
 @pytest.mark.parametrize("kwargs, fragment", [
     ({"friction_coefficient": 0.0}, "friction_coefficient"),
