@@ -511,6 +511,11 @@ def shipped_scenarios() -> dict[str, Path]:
     return {p.stem: p for p in sorted(root.glob("*.toml"))} if root.is_dir() else {}
 
 
+def shipped_name(name: str) -> str:
+    """A shipped scenario's name as typed (``smoke`` or ``smoke.toml``) without its suffix."""
+    return name.removesuffix(".toml")
+
+
 def resolve_scenario_path(path: str | Path) -> Path:
     """A scenario file: ``path`` itself when it exists, else the shipped scenario of that name
     (``smoke``, ``smoke.toml``); one line listing the shipped names when neither exists."""
@@ -519,7 +524,7 @@ def resolve_scenario_path(path: str | Path) -> Path:
     if path.exists() or path.is_symlink() or len(path.parts) > 1 or "/" in text or "\\" in text:
         return path  # a path ("./smoke" too) is a path: only a bare name is looked up
     shipped = shipped_scenarios()
-    name = path.name[:-5] if path.name.endswith(".toml") else path.name
+    name = shipped_name(path.name)
     if name in shipped:
         return shipped[name]
     raise InputError(f"scenario file {str(path)!r} does not exist, nor is it a shipped scenario "

@@ -26,7 +26,7 @@ def _summary(path) -> str:
 
 def run(args) -> int:
     from simulator.errors import InputError
-    from simulator.scenario import load_scenario, shipped_scenarios
+    from simulator.scenario import load_scenario, shipped_name, shipped_scenarios
 
     shipped = shipped_scenarios()
     if args.name is None:
@@ -38,7 +38,7 @@ def run(args) -> int:
              "\n".join(f"{n:<{w}}  {d}" for n, d in rows.items())
              + "\n(run one by name, e.g. bogie simulate smoke; copy one out: bogie scenarios NAME --out DIR)")
         return 0
-    name = args.name[:-5] if args.name.endswith(".toml") else args.name
+    name = shipped_name(args.name)
     if name not in shipped:
         raise InputError(f"no shipped scenario {args.name!r}; shipped: {', '.join(shipped)}")
     src = shipped[name]
