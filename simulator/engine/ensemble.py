@@ -15,7 +15,9 @@ A consumer receives every recorded :class:`Chunk` and every finished
 remember): *accumulators* (a ``checkpoint()`` method: the Welch estimate, ...)
 reduce the chunks to statistics and end each block first; their checkpoints
 (the state a resumed run restores) are put into the :class:`Block` that the
-*sinks* (the run-file writer, ...) then receive.
+*sinks* (the run-file writer, ...) then receive. In a growth run (``allow_unstable``) a
+realisation that left the bound is NaN from its stop step on in every chunk, or the consumer's
+``stopped_fill`` if it has one (the Welch accumulator's is 0: a stopped realisation adds nothing).
 
 One finish
 ----------
@@ -672,13 +674,14 @@ def run_ensemble(
                 # there on, inputs, outputs and states together (docs/file-format.md).
                 args = (range(r0, r1), j, m, y_out if want_hist else None, rows, s, n_a, n_r,
                         st if want_states_consumer else None, stop_step)
-                chunk, zeros = _stopped_chunk(*args), None
+                # A consumer may ask for another fill (``stopped_fill``: the Welch sums take zeros).
+                chunks = {}
                 for c in engine_consumers:
-                    if getattr(c, "name", None) == "welch":  # a stopped realisation adds zeros to the sums
-                        zeros = zeros or _stopped_chunk(*args, fill=0.0)
-                        c.accept(zeros)
-                    else:
-                        c.accept(chunk)
+                    fill = float(getattr(c, "stopped_fill", math.nan))
+                    key = "nan" if math.isnan(fill) else fill
+                    if key not in chunks:
+                        chunks[key] = _stopped_chunk(*args, fill=fill)
+                    c.accept(chunks[key])
             elif engine_consumers:
                 # the kernels' buffers, handed over as they are: each consumer takes the layout it needs
                 chunk = Chunk(range(r0, r1), j, kernel=KernelView(

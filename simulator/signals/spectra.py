@@ -305,6 +305,8 @@ class WelchAccumulator:
     wants_states = False
     #: Name of the accumulator's checkpoint in a run file (``statistics/welch``).
     name = "welch"
+    #: A growth run's stopped realisation reaches the sums as zeros (engine.ensemble), not NaN.
+    stopped_fill = 0.0
     CHANNELS = ("frame_acceleration_centre", "frame_acceleration_front", "frame_acceleration_rear",
                 "eta_front", "eta_rear")
 
