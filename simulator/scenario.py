@@ -162,6 +162,9 @@ class Scenario:
     #: False for a scenario read from a file's attributes (a run file's): it may not open the
     #: files it names (track.file, track.psd_file), which could be anything on this machine.
     opens_files: bool = True
+    #: The table of a tabulated spectrum stored with the scenario (a run file's ``track_psd_table``):
+    #: used instead of ``track.psd_file``, which a file's scenario may not open.
+    psd_table: Any = None
 
     def __getitem__(self, key: str) -> Any:
         return self.values[key]
@@ -220,8 +223,11 @@ class Scenario:
         from simulator.io.psd_table import read_psd_table
         from simulator.track.psd import TabulatedPSD
 
-        self._may_open("track.psd_file")
-        table = read_psd_table(self.values["track.psd_file"])
+        if self.psd_table is not None:
+            table = self.psd_table
+        else:
+            self._may_open("track.psd_file")
+            table = read_psd_table(self.values["track.psd_file"])
         return TabulatedPSD.from_table(table.wavenumber, table.psd, table.convention, self.values["track.convention"])
 
     def measured_profile(self, max_gap_m: float | None = None):
@@ -242,7 +248,7 @@ class Scenario:
         for key, value in overrides.items():
             key = canonical_key(key)
             values[key] = _validate(key, value, "override")
-        return _finish(Scenario(values, dict(self.sweep), self.source, self.opens_files))
+        return _finish(Scenario(values, dict(self.sweep), self.source, self.opens_files, self.psd_table))
 
     def to_toml(self) -> str:
         """The full scenario as TOML text, every key written (the file's provenance)."""

@@ -302,6 +302,46 @@ def test_validate_on_the_table(capsys):
     assert code == 0 and d["passed"] is True and d["convention"] == "paper"
 
 
+def test_a_run_file_on_the_table_validates_from_the_file_alone(tmp_path, capsys):
+    # The run file stores the table (track_psd_table/): `bogie validate RUN.h5` needs no CSV, and
+    # its scenario still opens no file. Control: the same file with the stored PSD scaled by 1.5
+    # must FAIL - the expected r.m.s. grows by sqrt(1.5) = 1.22 (the model is linear), about 20
+    # of its standard errors at 8 realisations (SE / rms ~ 1 %), and the Welch level by log 1.5.
+    import h5py
+
+    from simulator.io.runs import open_run
+
+    run = tmp_path / "run.h5"
+    assert main(["simulate", str(TABULATED), "--realisations", "8", "--duration", "10", "--quiet",
+                 "--out", str(run)]) == 0
+    table = read_psd_table(SCENARIOS / "data" / "ore-low-tabulated.csv")
+    with open_run(run) as f:
+        stored = f.psd_table
+        assert stored.convention == "paper"  # the scenario's; the CSV's values converted to it (identity here)
+        assert table.convention == "paper"
+        np.testing.assert_array_equal(stored.wavenumber, table.wavenumber)
+        np.testing.assert_array_equal(stored.psd, table.psd)
+    capsys.readouterr()
+    assert main(["validate", str(run), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["passed"] is True
+    sub = tmp_path / "sub.h5"  # an export carries the table with it
+    assert main(["export", str(run), "--out", str(sub), "--realisations", "0:4", "--quiet"]) == 0
+    with open_run(sub) as f:
+        np.testing.assert_array_equal(f.psd_table.psd, table.psd)
+    capsys.readouterr()
+    assert main(["validate", str(sub), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["passed"] is True
+    with h5py.File(run, "r+") as f:
+        f["track_psd_table/psd"][...] *= 1.5
+    assert main(["validate", str(run), "--json"]) == 1
+    assert json.loads(capsys.readouterr().out)["passed"] is False
+    with h5py.File(run, "r+") as f:
+        del f["track_psd_table/psd"]
+    code = main(["validate", str(run)])
+    err = capsys.readouterr().err
+    assert code == 2 and "track_psd_table is damaged" in err and len(err.strip().splitlines()) == 1
+
+
 def test_figure_data_on_the_table():
     # Fig. 6 (eq. 18 against speed) is meaningful for any spectrum: the same bound.
     from simulator.analysis import figures

@@ -47,6 +47,8 @@ def fresh_validation(args, scenario, out=None):
 def file_validation(path):
     """(plan, report, integrity problems) of a run file: checked against itself and its scenario, its
     statistics recomputed from its histories where it stores them (simulator.analysis.recompute)."""
+    import dataclasses
+
     from simulator.analysis.recompute import compare_statistics, has_histories, statistics_from_histories
     from simulator.analysis.validation import validate
     from simulator.engine.plan import plan_from_scenario
@@ -56,6 +58,8 @@ def file_validation(path):
 
     with open_run(path, require_statistics=False) as runf:
         scenario = parse_scenario(runf.scenario_text, f"{path} (scenario)", opens_files=False)
+        if runf.psd_table is not None:  # a tabulated spectrum: the table stored with the run
+            scenario = dataclasses.replace(scenario, psd_table=runf.psd_table)
         _linear_only(scenario)
         plan = plan_from_scenario(scenario)
         export = "export_of" in runf.metadata  # a selection of a run: its scenario describes the source

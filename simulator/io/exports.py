@@ -87,6 +87,11 @@ class SelectionWriter:
         params = f.create_group("parameters")
         for name in src["parameters"]:
             _copy_plain(src["parameters"][name], params, name)
+        if "track_psd_table" in src:  # a tabulated spectrum: the export validates without the CSV too
+            tg = f.create_group("track_psd_table")
+            tg.attrs["convention"] = src["track_psd_table"].attrs["convention"]
+            for name in ("wavenumber", "psd"):
+                _copy_plain(src["track_psd_table"][name], tg, name)
         t, r = write_scales(f, np.asarray(times, dtype=float), run.realisations[rows])
         t.attrs["long_name"] = "time of each exported sample from the end of the warm-up"
         self._ds = {}

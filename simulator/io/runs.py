@@ -140,6 +140,26 @@ def _plan_attrs(plan, store: str, float32: bool) -> dict:
     }
 
 
+def tabulated_base(psd):
+    """The :class:`~simulator.track.psd.TabulatedPSD` table under ``psd`` (scaled or not), or None."""
+    from simulator.track.psd import ScaledPSD, TabulatedPSD
+
+    base = psd.base if isinstance(psd, ScaledPSD) else psd
+    return base if isinstance(base, TabulatedPSD) and base.function is None else None
+
+
+def _write_psd_table(f: h5py.File, psd) -> None:
+    """A tabulated spectrum's table (``track_psd_table/``), so that the file validates without the CSV."""
+    table = tabulated_base(psd)
+    if table is None:
+        return
+    g = f.create_group("track_psd_table")
+    g.attrs["convention"] = str(table.convention)
+    h5.new_dataset(g, "wavenumber", "rad/m", "wavenumber Omega of the table's points", data=table.Omega)
+    h5.new_dataset(g, "psd", "m^2/(rad/m)", f"track PSD S(Omega) at the points, convention {table.convention!r}",
+                   data=table.S)
+
+
 class _TimeAxis:
     """k * dt for k in [k0, k0 + n), sliceable without materialising it."""
 
@@ -407,6 +427,7 @@ class RunWriter:
             for k, v in _plan_attrs(plan, store, self.float32).items():
                 f.attrs[k] = v
             h5.write_parameters(f, plan.params)
+            _write_psd_table(f, plan.psd)
             _create_layout(f, n_r=int(plan.realisations), time_axis=_TimeAxis(int(plan.n_record), float(plan.dt)),
                            realisations=np.arange(int(plan.realisations)), store=store, outputs=plan.outputs,
                            dtype="f4" if self.float32 else "f8", compression=compression, time_chunk=int(time_chunk),
@@ -804,6 +825,20 @@ class Run:
     @property
     def scenario_text(self) -> str:
         return str(self.metadata.get("scenario", ""))
+
+    @property
+    def psd_table(self):
+        """The stored table of a tabulated spectrum (:class:`~simulator.io.psd_table.PSDTable`), or None."""
+        from simulator.io.psd_table import PSDTable
+
+        g = self.file.get("track_psd_table")
+        if g is None:
+            return None
+        try:
+            return PSDTable(np.asarray(g["wavenumber"][()], dtype=float), np.asarray(g["psd"][()], dtype=float),
+                            str(h5.plain(g.attrs["convention"])), f"{self.path} (track_psd_table)")
+        except (KeyError, OSError, ValueError, TypeError) as exc:
+            raise InputError(f"{str(self.path)!r}: its track_psd_table is damaged ({h5.one_line(exc)})") from None
 
     @property
     def time(self) -> np.ndarray:
