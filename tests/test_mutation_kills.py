@@ -819,10 +819,11 @@ def test_false_alarm_rates_state_the_rates_and_the_measured_ones_for_determinist
             assert "measured_deterministic_amplitudes" not in d
 
 
-@pytest.mark.xfail(strict=True, reason="known: at V_c (1 - 1e-5) the r.m.s. quadrature errs by 8.9e-5 "
-                   "(docs/testing.md, 'Found'); strict, so that a fix shows")
-def test_rms_acceleration_very_close_to_the_critical_speed():
-    # At V_c (1 - 1e-5) the hunting half-bandwidth is 1.7e-5 Hz. Expected: the package's own
+@pytest.mark.parametrize("eps", [1e-5, 3e-6])
+def test_rms_acceleration_very_close_to_the_critical_speed(eps):
+    # At V_c (1 - 1e-5) the hunting half-bandwidth is 1.7e-5 Hz (found by mutation testing: the
+    # quadrature's ladder ended at 100 half-bandwidths and the r.m.s. was 8.9e-5 low there, 5.6e-4
+    # at 1 - 3e-6; it now runs on until it meets the uniform grid). Expected: the package's own
     # acceleration PSD (checked against the reference model above) integrated by a much finer
     # composite rule, 20-point Gauss-Legendre on 4001 uniform breakpoints plus a 400-point ladder
     # out to 1e6 half-bandwidths around the reference model's hunting frequency (converged:
@@ -831,7 +832,7 @@ def test_rms_acceleration_very_close_to_the_critical_speed():
     from simulator.model.frequency_response import acceleration_psd
 
     psd = get_psd("ore-alignment", "high", "paper")
-    V = critical_speed(Y32).speed * (1 - 1e-5)
+    V = critical_speed(Y32).speed * (1 - eps)
     lam = R.bogie(Y32).eigenvalues(V)
     k = np.argmax(lam.real)
     fd, hbw = abs(lam[k].imag) / (2 * np.pi), -lam[k].real / (2 * np.pi)

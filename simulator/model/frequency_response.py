@@ -261,11 +261,20 @@ def _quadrature(p: BogieParameters, V: float, lo: float, hi: float) -> tuple[np.
 
     breaks = [np.linspace(lo, hi, 201)]
     ladder = np.geomspace(0.01, 100.0, 25)
+    ratio = ladder[1] / ladder[0]
+    spacing = (hi - lo) / 200
     for lam in eigenvalues(p, V):
         if lam.imag <= 0:
             continue
         fd, half_bw = lam.imag / (2 * math.pi), max(-lam.real / (2 * math.pi), 1e-12)
-        breaks.append(fd + half_bw * np.concatenate([-ladder, [0.0], ladder]))
+        rungs = ladder
+        if 100.0 * half_bw < spacing:
+            # A peak narrower than the uniform grid (very near V_c): the ladder goes on, in the same
+            # ratio, until it meets the grid, or the tail between would fall on one wide panel
+            # (8.9e-5 too low at 1e-5 below V_c). Elsewhere the ladder, and so every number, is as it was.
+            extra = math.ceil(math.log(spacing / (100.0 * half_bw)) / math.log(ratio))
+            rungs = np.concatenate([ladder, 100.0 * ratio ** np.arange(1, extra + 1)])
+        breaks.append(fd + half_bw * np.concatenate([-rungs, [0.0], rungs]))
     b = np.unique(np.clip(np.concatenate(breaks), lo, hi))
     b = b[np.concatenate([[True], np.diff(b) > 1e-12 * max(hi, 1.0)])]
     x, w = np.polynomial.legendre.leggauss(10)
