@@ -4,8 +4,10 @@
 On the reduced range |x| <= tan(pi/8) the kernel writes arctan x = x (1 + w P(w) / Q(w)),
 w = x^2, P and Q of degree 3, Q(0) = 1. Here P/Q is fitted to (arctan x - x) / x^3 by
 linear least squares weighted by the relative error of arctan, reweighted by 1/Q (Loeb's
-iteration) until it settles, in the scaled variable w / tan(pi/8)^2 (better conditioned), then
-scaled back. Prints the coefficients and the largest relative error of arctan on the range.
+iteration, 30 times), in the scaled variable w / tan(pi/8)^2 (better conditioned), then scaled
+back. Prints the coefficients and the largest relative error of arctan on the range (5.1e-16).
+The coefficients are one of many sets with that error: another iteration count or LAPACK driver
+moves them by ~1e-6, so tests pin the error, not the digits.
 Usage::
 
     python scripts/fit_atan_rational.py [--degrees 3 3]

@@ -643,24 +643,35 @@ def _contact(w: _Code, law: str, tag: str, y: str, a: str, yd: str, ad: str, eta
         z = f"czs_{tag}"
         w(f"cxi_{tag} = math.sqrt(cxx_{tag} * cxx_{tag} + cxy_{tag} * cxy_{tag})", indent)
         w(f"cza_{tag} = kza * cxi_{tag}; {z} = kzs * cxi_{tag}", indent)
-        w(f"cbig_{tag} = {z} > T3P8; cmid_{tag} = {z} > TP8", indent)
-        w(f"cn_{tag} = -1.0 if cbig_{tag} else (({z} - 1.0) if cmid_{tag} else {z})", indent)
-        w(f"cd_{tag} = {z} if cbig_{tag} else (({z} + 1.0) if cmid_{tag} else 1.0)", indent)
-        w(f"cy0_{tag} = PIO2 if cbig_{tag} else (PIO4 if cmid_{tag} else 0.0)", indent)
-        w(f"cn1_{tag} = cn_{tag} if cmid_{tag} else 1.0; cz1_{tag} = {z} if cmid_{tag} else 1.0", indent)
-        w(f"ct_{tag} = cn_{tag} * cn_{tag}; cs_{tag} = cd_{tag} * cd_{tag}", indent)
-        w(f"ct2_{tag} = ct_{tag} * ct_{tag}; cs2_{tag} = cs_{tag} * cs_{tag}", indent)
-        w(f"cpp_{tag} = (ATAN_P0 * cs_{tag} + ATAN_P1 * ct_{tag}) * cs2_{tag} "
-          f"+ (ATAN_P2 * cs_{tag} + ATAN_P3 * ct_{tag}) * ct2_{tag}", indent)
-        w(f"cqq_{tag} = ((cs_{tag} + ATAN_Q1 * ct_{tag}) * cs2_{tag} "
-          f"+ (ATAN_Q2 * cs_{tag} + ATAN_Q3 * ct_{tag}) * ct2_{tag}) * cs_{tag}", indent)
-        # arctan(zs)/zs = can/cad
-        w(f"can_{tag} = cy0_{tag} * cd_{tag} * cqq_{tag} + cn1_{tag} * (cqq_{tag} + ct_{tag} * cpp_{tag})", indent)
-        w(f"cad_{tag} = cd_{tag} * cqq_{tag} * cz1_{tag}", indent)
+        _atan_over_z(w, z, tag, indent)  # arctan(zs)/zs = can/cad
         w(f"c1z_{tag} = 1.0 + cza_{tag} * cza_{tag}", indent)
         w(f"ch_{tag} = (hka * cad_{tag} + hks * can_{tag} * c1z_{tag}) / (c1z_{tag} * cad_{tag})", indent)
     w(f"lat{tag} = -f2 * ch_{tag} * cxy_{tag} - cfl_{tag}", indent)
     w(f"yaw{tag} = -f2e * ch_{tag} * cxx_{tag}", indent)
+
+
+def _atan_over_z(w: _Code, z: str, tag: str, indent: int) -> None:
+    """arctan(z)/z = ``can_{tag} / cad_{tag}`` for z >= 0, branch-free: the Polach kernel's lines, and
+    (tag "t") those of ``vector_atan_over_z``, the copy the tests compare with math.atan.
+
+    Cephes' range reduction to x = n/d with |x| <= tan(pi/8); arctan x = x (1 + w P(w)/Q(w)),
+    w = x^2, evaluated homogeneously in (n^2, d^2); below tan(pi/8) n = z cancels with the 1/z
+    (n1 = 1, z1 = 1), so z = 0 needs no branch. Finite for z < 5e25 with the kernel's 1 + za^2
+    (cqq grows as z^8): beyond, a diverged state, the force vanishes, then is NaN.
+    """
+    w(f"cbig_{tag} = {z} > T3P8; cmid_{tag} = {z} > TP8", indent)
+    w(f"cn_{tag} = -1.0 if cbig_{tag} else (({z} - 1.0) if cmid_{tag} else {z})", indent)
+    w(f"cd_{tag} = {z} if cbig_{tag} else (({z} + 1.0) if cmid_{tag} else 1.0)", indent)
+    w(f"cy0_{tag} = PIO2 if cbig_{tag} else (PIO4 if cmid_{tag} else 0.0)", indent)
+    w(f"cn1_{tag} = cn_{tag} if cmid_{tag} else 1.0; cz1_{tag} = {z} if cmid_{tag} else 1.0", indent)
+    w(f"ct_{tag} = cn_{tag} * cn_{tag}; cs_{tag} = cd_{tag} * cd_{tag}", indent)
+    w(f"ct2_{tag} = ct_{tag} * ct_{tag}; cs2_{tag} = cs_{tag} * cs_{tag}", indent)
+    w(f"cpp_{tag} = (ATAN_P0 * cs_{tag} + ATAN_P1 * ct_{tag}) * cs2_{tag} "
+      f"+ (ATAN_P2 * cs_{tag} + ATAN_P3 * ct_{tag}) * ct2_{tag}", indent)
+    w(f"cqq_{tag} = ((cs_{tag} + ATAN_Q1 * ct_{tag}) * cs2_{tag} "
+      f"+ (ATAN_Q2 * cs_{tag} + ATAN_Q3 * ct_{tag}) * ct2_{tag}) * cs_{tag}", indent)
+    w(f"can_{tag} = cy0_{tag} * cd_{tag} * cqq_{tag} + cn1_{tag} * (cqq_{tag} + ct_{tag} * cpp_{tag})", indent)
+    w(f"cad_{tag} = cd_{tag} * cqq_{tag} * cz1_{tag}", indent)
 
 
 def gen_nonlinear_rk4(w: _Code, law: str) -> None:
@@ -688,22 +699,14 @@ PIO4 = 7.85398163397448309616e-1
 ATAN_P0, ATAN_P1, ATAN_P2, ATAN_P3 = (-0.3333333333331273, -0.3876873084883148, -0.09782529993088593,
                                       -0.0009281316626099974)
 ATAN_Q1, ATAN_Q2, ATAN_Q3 = (1.76306192536776, 0.9227416316518791, 0.1341646050109196)
-
-
-@njit(**_JIT)
-def vector_atan_over_z(z):
-    """arctan(z) / z, z >= 0 (z < 1e30), as the Polach kernel writes it, for its test against math.atan."""
-    big = z > T3P8
-    mid = z > TP8
-    n = -1.0 if big else ((z - 1.0) if mid else z)
-    d = z if big else ((z + 1.0) if mid else 1.0)
-    y0 = PIO2 if big else (PIO4 if mid else 0.0)
-    n1 = n if mid else 1.0
-    z1 = z if mid else 1.0
-    t = n * n; s = d * d; t2 = t * t; s2 = s * s
-    pp = (ATAN_P0 * s + ATAN_P1 * t) * s2 + (ATAN_P2 * s + ATAN_P3 * t) * t2
-    qq = ((s + ATAN_Q1 * t) * s2 + (ATAN_Q2 * s + ATAN_Q3 * t) * t2) * s
-    return (y0 * d * qq + n1 * (qq + t * pp)) / (d * qq * z1)''') % (repr(SUSPENSION_NONZERO),))
+''') % (repr(SUSPENSION_NONZERO),))
+        w("")
+        w("")
+        w("@njit(**_JIT)")
+        w("def vector_atan_over_z(z):")
+        w('"""arctan(z) / z, z >= 0, by the lines of the Polach kernel (_atan_over_z), for its test against math.atan."""', 1)
+        _atan_over_z(w, "z", "t", 1)
+        w("return can_t / cad_t", 1)
     w("")
     w("@njit(**_JIT)")
     w(f"def _nl_rk4_block_{name}(blk, x, eta, n_a, n_steps, ka, ca, cp, r, dt, out, states, sumsq, vmax, "

@@ -245,10 +245,13 @@ class Scenario:
     def with_overrides(self, overrides: dict[str, Any]) -> "Scenario":
         """A copy with some dotted keys replaced (validated)."""
         values = dict(self.values)
+        table = self.psd_table
         for key, value in overrides.items():
             key = canonical_key(key)
             values[key] = _validate(key, value, "override")
-        return _finish(Scenario(values, dict(self.sweep), self.source, self.opens_files, self.psd_table))
+            if key == "track.psd_file":
+                table = None  # another file: the stored table is not its
+        return _finish(Scenario(values, dict(self.sweep), self.source, self.opens_files, table))
 
     def to_toml(self) -> str:
         """The full scenario as TOML text, every key written (the file's provenance)."""

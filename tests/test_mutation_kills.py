@@ -828,7 +828,8 @@ def test_rms_acceleration_very_close_to_the_critical_speed(eps):
     # composite rule, 20-point Gauss-Legendre on 4001 uniform breakpoints plus a 400-point ladder
     # out to 1e6 half-bandwidths around the reference model's hunting frequency (converged:
     # 8001 / 800 points give the same to 1e-12; the reference model's adaptive quadrature agrees).
-    # Tolerance 1e-7, as just below V_c above.
+    # Tolerance 1e-9: the package's rule is within 9e-12 (1 - 1e-5) and 1.1e-11 (1 - 3e-6) of this
+    # one (measured); a ladder with half its extra rungs errs by 6e-8, the old one by 8.9e-5.
     from simulator.model.frequency_response import acceleration_psd
 
     psd = get_psd("ore-alignment", "high", "paper")
@@ -843,4 +844,4 @@ def test_rms_acceleration_very_close_to_the_critical_speed(eps):
     mid, half = (b[1:] + b[:-1]) / 2, np.diff(b) / 2
     nodes, weights = (mid[:, None] + half[:, None] * x).ravel(), (half[:, None] * w).ravel()
     expected = np.sqrt(weights @ acceleration_psd(Y32, V, psd, nodes))
-    np.testing.assert_allclose(rms_acceleration(Y32, V, psd).rms, expected, rtol=1e-7)
+    np.testing.assert_allclose(rms_acceleration(Y32, V, psd).rms, expected, rtol=1e-9)

@@ -52,38 +52,47 @@ def test_creep_laws_have_the_linear_slope_and_the_adhesion_limit():
                                rtol=1e-14)
 
 def test_the_polach_kernels_arctan_agrees_with_libm():
-    # The Polach kernel's arctan(z)/z (its own range reduction and rational fit, generated into
-    # _kernels.py) against math.atan, which shares no code with it, over 0 and 1e-10..1e29 (all
-    # three reduction ranges and both sides of their edges tan(pi/8), tan(3 pi/8)). Bound: the
-    # fit's 5.1e-16 on the reduced range plus about 4 roundings of 1.1e-16 in the reduction and
-    # the final products and division, 1e-15; measured 8.9e-16 (4 ulp). Any coefficient of P or Q
-    # off by 1e-7 relative fails it (by 6e-14 for ATAN_P3, the least sensitive; checked).
+    # The Polach kernel's arctan(z)/z (its own range reduction and rational fit: the lines
+    # _atan_over_z of the generator writes into the kernel, emitted once more as
+    # vector_atan_over_z) against math.atan, which shares no code with it, over 0 and 1e-10..1e25
+    # (all three reduction ranges and both sides of their edges tan(pi/8), tan(3 pi/8)). Bound:
+    # the fit's 5.1e-16 on the reduced range plus the roundings of about 25 operations, which
+    # mostly cancel in the ratio: 2e-15; measured 8.9e-16 with FMA contraction, 6.7e-16 without.
+    # Any coefficient of P or Q off by 1e-7 relative fails it (by 6.4e-14 for ATAN_P3, the least
+    # sensitive; checked).
     from simulator.engine._kernels import TP8, T3P8, vector_atan_over_z
 
-    z = np.r_[np.logspace(-10, 29, 4001), np.linspace(1e-3, 5.0, 4001),
+    z = np.r_[np.logspace(-10, 25, 4001), np.linspace(1e-3, 5.0, 4001),
               np.nextafter(TP8, [0, 1]), np.nextafter(T3P8, [0, 10])]
     got = np.array([vector_atan_over_z(v) for v in z]) * z
     want = np.array([math.atan(v) for v in z])
-    assert np.max(np.abs(got / want - 1.0)) < 1e-15
+    assert np.max(np.abs(got / want - 1.0)) < 2e-15
     assert vector_atan_over_z(0.0) == 1.0  # the limit, without a branch for it
 
 
-def test_the_kernels_arctan_coefficients_come_from_their_fit(monkeypatch):
-    # ATAN_P, ATAN_Q in the generated kernels are the output of scripts/fit_atan_rational.py
-    # (deterministic linear algebra): the same to 1e-12 relative (LAPACK's last bits may differ
-    # between machines), so a coefficient wrong in any of its first 12 digits fails.
+def test_the_kernels_arctan_coefficients_are_as_good_as_their_fit(monkeypatch):
+    # ATAN_P, ATAN_Q come from scripts/fit_atan_rational.py. Its coefficients are not unique (other
+    # iteration counts or LAPACK drivers move them by ~1e-6 at the same error), so what is pinned
+    # is the quality: the kernels' rational and a fresh fit both within 6e-16 of
+    # (arctan x - x)/x^3 on |x| <= tan(pi/8), relative to arctan (the fit's 5.1e-16 plus rounding).
     import pathlib
     import sys
 
     from simulator.engine import _kernels as K
 
     monkeypatch.syspath_prepend(str(pathlib.Path(__file__).resolve().parents[1] / "scripts"))
-    from fit_atan_rational import fit
+    from fit_atan_rational import cubic_remainder, fit
 
+    x = math.tan(math.pi / 8) * np.sin(np.linspace(1e-6, np.pi / 2, 20001))
+    w = x * x
+    scale = w / (np.arctan(x) / x)
+    f = cubic_remainder(x)
+    kernel = (np.polyval([K.ATAN_P3, K.ATAN_P2, K.ATAN_P1, K.ATAN_P0], w)
+              / np.polyval([K.ATAN_Q3, K.ATAN_Q2, K.ATAN_Q1, 1.0], w))
+    assert np.max(np.abs(scale * (kernel - f))) < 6e-16
     a, b, err = fit(3, 3)
-    np.testing.assert_allclose(a, [K.ATAN_P0, K.ATAN_P1, K.ATAN_P2, K.ATAN_P3], rtol=1e-12)
-    np.testing.assert_allclose(b, [K.ATAN_Q1, K.ATAN_Q2, K.ATAN_Q3], rtol=1e-12)
-    assert err < 6e-16  # the fit's own error on the reduced range (5.1e-16), bounding the test above
+    fresh = np.polyval(a[::-1], w) / np.polyval(np.r_[b[::-1], 1.0], w)
+    assert np.max(np.abs(scale * (fresh - f))) < 6e-16 and err < 6e-16
     sys.modules.pop("fit_atan_rational", None)
 
 

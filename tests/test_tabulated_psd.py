@@ -304,9 +304,11 @@ def test_validate_on_the_table(capsys):
 
 def test_a_run_file_on_the_table_validates_from_the_file_alone(tmp_path, capsys):
     # The run file stores the table (track_psd_table/): `bogie validate RUN.h5` needs no CSV, and
-    # its scenario still opens no file. Control: the same file with the stored PSD scaled by 1.5
-    # must FAIL - the expected r.m.s. grows by sqrt(1.5) = 1.22 (the model is linear), about 20
-    # of its standard errors at 8 realisations (SE / rms ~ 1 %), and the Welch level by log 1.5.
+    # its scenario still opens no file. Controls: the stored PSD scaled by 1.5 contradicts the
+    # file's own track_sigma_d1_m (exit 2, one line); scaled together with it (a consistent edit)
+    # the validation must FAIL - the expected r.m.s. grows by sqrt(1.5) = 1.22 (the model is
+    # linear), from 0.444 to 0.544 m/s^2 at the centre, 7.9 of its standard errors at 8
+    # realisations x 10 s (SE / rms = 3.8 %), and the Welch level z is about -9.
     import h5py
 
     from simulator.io.runs import open_run
@@ -333,6 +335,11 @@ def test_a_run_file_on_the_table_validates_from_the_file_alone(tmp_path, capsys)
     assert json.loads(capsys.readouterr().out)["passed"] is True
     with h5py.File(run, "r+") as f:
         f["track_psd_table/psd"][...] *= 1.5
+    code = main(["validate", str(run)])
+    err = capsys.readouterr().err
+    assert code == 2 and "track_sigma_d1_m" in err and "edited?" in err and len(err.strip().splitlines()) == 1
+    with h5py.File(run, "r+") as f:
+        f.attrs["track_sigma_d1_m"] *= math.sqrt(1.5)
     assert main(["validate", str(run), "--json"]) == 1
     assert json.loads(capsys.readouterr().out)["passed"] is False
     with h5py.File(run, "r+") as f:
@@ -340,6 +347,27 @@ def test_a_run_file_on_the_table_validates_from_the_file_alone(tmp_path, capsys)
     code = main(["validate", str(run)])
     err = capsys.readouterr().err
     assert code == 2 and "track_psd_table is damaged" in err and len(err.strip().splitlines()) == 1
+
+
+def test_resume_refuses_a_table_changed_since_the_run_began(tmp_path):
+    # The partial stores the table it began with; a resume compares it point by point. The edit
+    # doubles the PSD below 0.2 rad/m (wavelengths beyond 31 m: the D2 band, which the D1 check
+    # cannot see) under a D1 target, so the scenario text, the factor and sigma D1 all stay equal.
+    from simulator.engine.plan import plan_from_scenario
+    from simulator.io.runs import RunWriter
+
+    assert main(["scenarios", "tabulated-psd", "--out", str(tmp_path)]) == 0
+    scen = tmp_path / "tabulated-psd.toml"
+    over = {"track.sigma_d1_m": 2e-3, "simulation.realisations": 4, "simulation.duration_s": 2.0}
+    path = tmp_path / "run.h5"
+    w = RunWriter(path, plan_from_scenario(load_scenario(scen).with_overrides(over)))
+    w.abort()  # a partial, as an interrupted run leaves it
+    RunWriter(path, plan_from_scenario(load_scenario(scen).with_overrides(over)), resume=True).abort()  # unchanged
+    csv = next((tmp_path / "data").glob("*.csv"))
+    t = read_psd_table(csv)
+    write_psd_table(csv, t.wavenumber, np.where(t.wavenumber < 0.2, 2.0, 1.0) * t.psd, t.convention, force=True)
+    with pytest.raises(InputError, match="the PSD table .* differs from the one the run began with"):
+        RunWriter(path, plan_from_scenario(load_scenario(scen).with_overrides(over)), resume=True)
 
 
 def test_figure_data_on_the_table():

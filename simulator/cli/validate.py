@@ -99,6 +99,11 @@ def _check_against_scenario(path, runf, plan) -> None:
     checks = [("speed_m_s", meta.get("speed_m_s"), plan.speed), ("dt_s", meta.get("dt_s"), plan.dt),
               ("realisations", meta.get("realisations"), plan.realisations),
               ("stored steps", runf.n_time, plan.n_record), ("seed", meta.get("seed"), plan.seed)]
+    if "track_sigma_d1_m" in meta:  # the spectrum replanned (a stored table, a D1 target) is the run's
+        from simulator.track.quality import track_quality
+
+        checks += [("track_sigma_d1_m", meta.get("track_sigma_d1_m"), float(track_quality(plan.psd).d1_m)),
+                   ("track_psd_factor", meta.get("track_psd_factor"), float(getattr(plan.psd, "factor", 1.0)))]
     for what, have, want in checks:
         if have is None:
             continue

@@ -1237,20 +1237,22 @@ ATAN_P0, ATAN_P1, ATAN_P2, ATAN_P3 = (-0.3333333333331273, -0.3876873084883148, 
 ATAN_Q1, ATAN_Q2, ATAN_Q3 = (1.76306192536776, 0.9227416316518791, 0.1341646050109196)
 
 
+
 @njit(**_JIT)
 def vector_atan_over_z(z):
-    """arctan(z) / z, z >= 0 (z < 1e30), as the Polach kernel writes it, for its test against math.atan."""
-    big = z > T3P8
-    mid = z > TP8
-    n = -1.0 if big else ((z - 1.0) if mid else z)
-    d = z if big else ((z + 1.0) if mid else 1.0)
-    y0 = PIO2 if big else (PIO4 if mid else 0.0)
-    n1 = n if mid else 1.0
-    z1 = z if mid else 1.0
-    t = n * n; s = d * d; t2 = t * t; s2 = s * s
-    pp = (ATAN_P0 * s + ATAN_P1 * t) * s2 + (ATAN_P2 * s + ATAN_P3 * t) * t2
-    qq = ((s + ATAN_Q1 * t) * s2 + (ATAN_Q2 * s + ATAN_Q3 * t) * t2) * s
-    return (y0 * d * qq + n1 * (qq + t * pp)) / (d * qq * z1)
+    """arctan(z) / z, z >= 0, by the lines of the Polach kernel (_atan_over_z), for its test against math.atan."""
+    cbig_t = z > T3P8; cmid_t = z > TP8
+    cn_t = -1.0 if cbig_t else ((z - 1.0) if cmid_t else z)
+    cd_t = z if cbig_t else ((z + 1.0) if cmid_t else 1.0)
+    cy0_t = PIO2 if cbig_t else (PIO4 if cmid_t else 0.0)
+    cn1_t = cn_t if cmid_t else 1.0; cz1_t = z if cmid_t else 1.0
+    ct_t = cn_t * cn_t; cs_t = cd_t * cd_t
+    ct2_t = ct_t * ct_t; cs2_t = cs_t * cs_t
+    cpp_t = (ATAN_P0 * cs_t + ATAN_P1 * ct_t) * cs2_t + (ATAN_P2 * cs_t + ATAN_P3 * ct_t) * ct2_t
+    cqq_t = ((cs_t + ATAN_Q1 * ct_t) * cs2_t + (ATAN_Q2 * cs_t + ATAN_Q3 * ct_t) * ct2_t) * cs_t
+    can_t = cy0_t * cd_t * cqq_t + cn1_t * (cqq_t + ct_t * cpp_t)
+    cad_t = cd_t * cqq_t * cz1_t
+    return can_t / cad_t
 
 @njit(**_JIT)
 def _nl_rk4_block_linear(blk, x, eta, n_a, n_steps, ka, ca, cp, r, dt, out, states, sumsq, vmax, want_out, want_states, want_vmax, inv_v):

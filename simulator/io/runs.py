@@ -467,6 +467,20 @@ class RunWriter:
         if "track_sigma_d1_m" in f.attrs:  # same scenario text, but a PSD table may have changed since
             checks.append(("track D1 standard deviation [m]", float(h5.plain(f.attrs["track_sigma_d1_m"])),
                            want["track_sigma_d1_m"]))
+            checks.append(("track PSD factor", float(h5.plain(f.attrs.get("track_psd_factor", 1.0))),
+                           want["track_psd_factor"]))
+        table = tabulated_base(self.plan.psd)
+        if table is not None:  # the table itself, point by point: a change anywhere splits the run in two
+            g = f.get("track_psd_table")
+            if g is None:
+                raise InputError(f"cannot resume {name!r}: it stores no PSD table (written before run files "
+                                 "did), so the table cannot be checked; start again with --force")
+            same = (str(h5.plain(g.attrs.get("convention"))) == table.convention
+                    and np.array_equal(g["wavenumber"][()], table.Omega) and np.array_equal(g["psd"][()], table.S))
+            if not same:
+                src = self.plan.scenario["track.psd_file"] if self.plan.scenario is not None else "this run's"
+                raise InputError(f"cannot resume {name!r}: the PSD table ({src}) differs from the one the run "
+                                 "began with (its track_psd_table); start again with --force")
         for what, have, new in checks:
             same = (abs(have - new) <= 1e-12 * abs(new)) if isinstance(new, float) and isinstance(have, float) \
                 else have == new
@@ -834,11 +848,15 @@ class Run:
         g = self.file.get("track_psd_table")
         if g is None:
             return None
+        from simulator.track.psd import TabulatedPSD
+
         try:
-            return PSDTable(np.asarray(g["wavenumber"][()], dtype=float), np.asarray(g["psd"][()], dtype=float),
-                            str(h5.plain(g.attrs["convention"])), f"{self.path} (track_psd_table)")
-        except (KeyError, OSError, ValueError, TypeError) as exc:
+            table = PSDTable(np.asarray(g["wavenumber"][()], dtype=float), np.asarray(g["psd"][()], dtype=float),
+                             str(h5.plain(g.attrs["convention"])), f"{self.path} (track_psd_table)")
+            TabulatedPSD(table.wavenumber, table.psd, convention=table.convention)  # the checks of a table
+        except (KeyError, OSError, ValueError, TypeError, InputError) as exc:
             raise InputError(f"{str(self.path)!r}: its track_psd_table is damaged ({h5.one_line(exc)})") from None
+        return table
 
     @property
     def time(self) -> np.ndarray:
