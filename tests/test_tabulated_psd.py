@@ -349,6 +349,28 @@ def test_a_run_file_on_the_table_validates_from_the_file_alone(tmp_path, capsys)
     assert code == 2 and "track_psd_table is damaged" in err and len(err.strip().splitlines()) == 1
 
 
+def test_a_one_sided_scaled_run_on_the_table_stores_its_table_as_used(tmp_path, capsys):
+    # Scenario convention one-sided, CSV paper, a D1 target: the file holds the table in the
+    # scenario's convention (the CSV's values times 1/pi: variance = (1/pi) int S_paper = int
+    # S_one-sided, convert_density), unscaled, with the factor beside it; it validates from the file.
+    import h5py
+
+    from simulator.io.runs import open_run
+
+    run = tmp_path / "run.h5"
+    assert main(["simulate", str(TABULATED), "--realisations", "8", "--duration", "10", "--quiet", "--out", str(run),
+                 "--set", "track.convention=one-sided", "--set", "track.sigma_d1_m=0.002"]) == 0
+    table = read_psd_table(SCENARIOS / "data" / "ore-low-tabulated.csv")
+    with open_run(run) as f:
+        assert f.psd_table.convention == "one-sided" and table.convention == "paper"
+        np.testing.assert_allclose(f.psd_table.psd, table.psd / math.pi, rtol=1e-15)  # one rounding
+    with h5py.File(run, "r") as f:
+        assert f.attrs["track_psd_factor"] > 1.0 and f.attrs["track_sigma_d1_m"] == pytest.approx(0.002, rel=1e-9)
+    capsys.readouterr()
+    assert main(["validate", str(run), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["passed"] is True
+
+
 def test_resume_refuses_a_table_changed_since_the_run_began(tmp_path):
     # The partial stores the table it began with; a resume compares it point by point. The edit
     # doubles the PSD below 0.2 rad/m (wavelengths beyond 31 m: the D2 band, which the D1 check
