@@ -272,16 +272,28 @@ def _count_segments(n, nperseg):
     return count
 
 
-@pytest.mark.parametrize("n, nperseg", [(2, 2), (3, 2), (64, 64), (65, 64), (100, 5), (1000, 7), (4096, 256)])
+@pytest.mark.parametrize("n, nperseg", [(2, 2), (3, 2), (64, 64), (65, 64), (100, 6), (1000, 14), (4096, 256)])
 def test_n_segments_counts_the_50_percent_overlapping_segments(n, nperseg):
     K = n_segments(n, nperseg)
     assert type(K) is int and K == _count_segments(n, nperseg)
 
 
-@pytest.mark.parametrize("n, nperseg", [(100, 1), (100, 0), (63, 64), (1, 2)])
+@pytest.mark.parametrize("n, nperseg", [(63, 64), (1, 2)])
 def test_n_segments_rejects_too_few_samples(n, nperseg):
     with pytest.raises(InputError, match="need at least"):
         n_segments(n, nperseg)
+
+
+@pytest.mark.parametrize("nperseg", [1, 0, -2, 5, 101, 64.5, True])
+def test_odd_or_non_integer_segment_lengths_are_refused(nperseg):
+    # 50 % overlap is exact only for an even length (an odd one: scipy steps by N - N // 2, which
+    # is not N / 2, and hann_edof's overlap correlation 1/18 no longer holds). Found by mutation
+    # testing: the accumulator stepped by N // 2 and differed from scipy by 16 % in a bin at N = 101.
+    from simulator.signals.spectra import WelchAccumulator
+
+    for make in (lambda: n_segments(1000, nperseg), lambda: WelchAccumulator(100.0, nperseg)):
+        with pytest.raises(InputError, match=r"nperseg = .* must be an even integer >= 2"):
+            make()
 
 
 def test_welch_along_either_axis_is_scipys_hann_50_percent_density_estimate():

@@ -462,20 +462,5 @@ def test_restore_refuses_a_state_of_another_setting():
 # --------------------------------------------------------------------------- found
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError,
-                   reason="found (issue 17, item 5): for an odd nperseg the accumulator steps by nperseg // 2, "
-                          "scipy.signal.welch with noverlap = nperseg // 2 (spectra.welch) by nperseg - "
-                          "nperseg // 2; plans use powers of two. Strict, so that a fix shows")
-def test_an_odd_segment_length_equals_scipy_welch():
-    # The class docstring: "exactly what scipy.signal.welch returns for the same record", and the
-    # module's own welch() uses noverlap = nperseg // 2. For N = 101 that is a hop of 51; the
-    # accumulator (and n_segments) step by 50: 18 segments in 1000 samples either way, but other ones
-    # (overlapping by 51 samples, not 50), and the PSD differs by up to 16 % in a bin here.
-    rng = np.random.default_rng(51)
-    fs, N, n = 10.0, 101, 1000
-    y = rng.standard_normal((2, 1, n))
-    acc = WelchAccumulator(fs, N, channels=("y", "eta_front", "eta_rear"), units=("1", "m", "m"))
-    _arrays_chunks(acc, y, y[:, 0], y[:, 0], [0, n])
-    acc.end_block()
-    _, P = _scipy_psd(y[:, 0], fs, N)
-    np.testing.assert_allclose(acc.psd_sum[0], P.sum(axis=0), rtol=1e-12)
+# An odd segment length (found here: it stepped by N // 2, scipy by N - N // 2) is now refused:
+# tests/test_mutation_kills.py::test_odd_or_non_integer_segment_lengths_are_refused.

@@ -27,11 +27,19 @@ HANN_BIN_CORRELATION = (4.0 / 9.0, 1.0 / 36.0)
 
 
 def n_segments(n: int, nperseg: int) -> int:
-    """Number K of 50 %-overlapping segments of length nperseg in n samples."""
-    if nperseg < 2 or n < nperseg:
+    """Number K of 50 %-overlapping segments of length nperseg (even) in n samples."""
+    _check_even(nperseg)
+    if n < nperseg:
         raise InputError(f"Welch segments of {nperseg} samples need at least that many samples (have {n})")
     step = nperseg // 2
     return (n - nperseg) // step + 1
+
+
+def _check_even(nperseg) -> None:
+    # 50 % overlap exactly (and so scipy.signal.welch's segments, and hann_edof's correlation 1/18)
+    # only for an even length: an odd one would step by nperseg // 2 here and nperseg - nperseg // 2 there
+    if isinstance(nperseg, bool) or int(nperseg) != nperseg or nperseg < 2 or int(nperseg) % 2:
+        raise InputError(f"Welch segment length nperseg = {nperseg!r} must be an even integer >= 2 (50 % overlap)")
 
 
 def hann_edof(K: int) -> float:
@@ -274,7 +282,8 @@ class WelchAccumulator:
     fs : float
         Sampling frequency [Hz] of the recorded chunks.
     nperseg : int
-        Segment length, in samples at fs / decimation.
+        Segment length, in samples at fs / decimation; even (50 % overlap exactly: an odd length
+        is refused).
     band : (float, float), optional
         Band [Hz] of the per-realisation band integrals.
     channels : sequence of str, optional
@@ -314,6 +323,7 @@ class WelchAccumulator:
                  units=None, decimation: int = 1):
         from scipy.signal import get_window
 
+        _check_even(nperseg)
         self.decimation = int(decimation)
         self.input_fs = float(fs)
         self.fs, self.nperseg, self.band = float(fs) / self.decimation, int(nperseg), band
