@@ -334,7 +334,9 @@ def expected_mean_square(plan: RunPlan) -> np.ndarray:
 
     Spectral track: sum over its harmonics of E[A_k^2] / 2 ``|H_d(f_k)|^2``, with
     H_d the output response of the discrete scheme (RK4 or first-order hold)
-    to the two delayed inputs. Other tracks (statistics from Welch band
+    to the two delayed inputs; a track synthesised on a coarse grid and interpolated
+    (the default) adds, per harmonic, the interpolator's gain and its images (3e-6
+    below the plain sum at 200 km/h). Other tracks (statistics from Welch band
     integrals): the band integral of the window-smoothed discrete-scheme PSD
     over the same Welch bins, for the track's spectrum (a measured track: the
     spectrum, level and convention the scenario names).

@@ -233,7 +233,8 @@ def compare_psd(freqs: np.ndarray, estimate: np.ndarray, reference: np.ndarray, 
     lo, hi = chi2_band(nu, confidence)
     frac = float(np.mean((ratio < lo) | (ratio > hi)))
     M = int(keep.sum())
-    mean_log = float(np.mean(np.log(ratio)))
+    with np.errstate(divide="ignore"):  # a zero estimate (a stopped run): log -inf, z -inf, failed, no warning
+        mean_log = float(np.mean(np.log(ratio)))
     bias = float(digamma(nu / 2) - math.log(nu / 2))
     var = float(polygamma(1, nu / 2)) * (1 + 2 * sum(HANN_BIN_CORRELATION)) / M
     z = (mean_log - bias) / math.sqrt(var)
