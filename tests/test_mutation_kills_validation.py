@@ -570,3 +570,50 @@ def test_peak_frequency_default_band_is_20_hz():
     for p, V in ((Y32, 200 / 3.6), (Y32, 10.0)):
         assert peak_frequency(p, V) == peak_frequency(p, V, 20.0)
         assert peak_frequency(p, V) == peak_frequency(p, V, f_max=20.0)
+
+
+def _synthetic_response(monkeypatch, f1, h1, A1=100.0, f2=10.0, h2=1.0, A2=10.0):
+    """Replace the bogie by a response of two modes: a narrow tall peak at f1 (half-bandwidth h1),
+    off the coarse grid, and a broad lower one at f2; eigenvalues to match. Returns |H|(f)."""
+    import types
+
+    import simulator.model.frequency_response as FR
+    import simulator.model.stability as ST
+
+    def H(f):
+        f = np.asarray(f, dtype=float)
+        return A1 / (1 + 1j * (f - f1) / h1) + A2 / (1 + 1j * (f - f2) / h2)
+
+    lam = 2 * math.pi * np.array([-h1 + 1j * f1, -h1 - 1j * f1, -h2 + 1j * f2, -h2 - 1j * f2])
+    monkeypatch.setattr(ST, "eigenvalues", lambda p, V: lam)
+    monkeypatch.setattr(FR, "frequency_response", lambda p, V, f: types.SimpleNamespace(points=H(f)[:, None]))
+    return lambda f: np.abs(H(f))
+
+
+@pytest.mark.parametrize("f1, unseen", [(3.3333337, True), (0.5047531, True), (3.3285399, False), (15.0020002, False)])
+def test_peak_frequency_finds_a_peak_the_grid_cannot_see_through_its_mode(monkeypatch, f1, unseen):
+    # peak_frequency's contract (its comment): a lightly damped peak, however narrow, is found
+    # because its mode's damped frequency is put into the grid. On a synthetic response (the
+    # function's only inputs, eigenvalues and |H|, replaced) the narrow peak (height 100, half-
+    # bandwidth 1e-4 Hz, off the grid 0.01 Hz apart: |H| at its grid neighbours <= 3.5, its tail 2
+    # plus the broad mode) is the global maximum, and the broad one (height 10 at 10 Hz) the largest
+    # value on the grid without it (checked below). f1: midway between grid points and below 1.01 Hz
+    # (unseen by the grid); 2 % and 95 % of the way from one grid point to the next (seen, but a
+    # bracket one point wider on the far side lets the bounded search leave the peak there). Expected: the maximum of |H| by a dense scan
+    # +-20 half-bandwidths refined by bounded Brent to 1e-12. Tolerance 4 sqrt(eps) f1: scipy's
+    # bounded search stops at sqrt(eps) |x| + xatol / 3 (5e-8 at 3.3 Hz, measured differences up
+    # to 3e-8). A mode frequency inserted wrong (x 2 pi, / (2 / pi), / 3 pi), not below 1.01 Hz, or
+    # the bracket one point wider (i - 2, i + 2) is off by 0.019 Hz or more.
+    h1 = 1e-4
+    mag = _synthetic_response(monkeypatch, f1, h1)
+    grid = np.linspace(0.01, 20.0, 2001)
+    k = np.searchsorted(grid, f1)
+    if unseen:
+        assert mag(grid).max() > 2 * mag(grid[k - 1:k + 1]).max()
+    else:
+        assert mag(grid[k - 1:k + 1]).max() == mag(grid).max()  # a grid neighbour is the grid's maximum
+    fine = f1 + np.linspace(-20 * h1, 20 * h1, 200001)
+    j = int(np.argmax(mag(fine)))
+    want = minimize_scalar(lambda x: -mag(x), bounds=(fine[j - 1], fine[j + 1]), method="bounded",
+                           options={"xatol": 1e-12}).x
+    assert peak_frequency(Y32, 50.0) == pytest.approx(want, abs=4 * math.sqrt(np.finfo(float).eps) * f1)
