@@ -284,7 +284,7 @@ def test_n_segments_rejects_too_few_samples(n, nperseg):
         n_segments(n, nperseg)
 
 
-@pytest.mark.parametrize("nperseg", [1, 0, -2, 5, 101, 64.5, True])
+@pytest.mark.parametrize("nperseg", [1, 0, -2, 5, 101, 64.5, True, float("nan"), float("inf"), "64", None])
 def test_odd_or_non_integer_segment_lengths_are_refused(nperseg):
     # 50 % overlap is exact only for an even length (an odd one: scipy steps by N - N // 2, which
     # is not N / 2, and hann_edof's overlap correlation 1/18 no longer holds). Found by mutation
@@ -294,6 +294,12 @@ def test_odd_or_non_integer_segment_lengths_are_refused(nperseg):
     for make in (lambda: n_segments(1000, nperseg), lambda: WelchAccumulator(100.0, nperseg)):
         with pytest.raises(InputError, match=r"nperseg = .* must be an even integer >= 2"):
             make()
+
+
+def test_an_integral_float_segment_length_counts_as_an_integer():
+    # 64.0 (a length read back from a file's float attribute) is 64: the count is an int.
+    K = n_segments(1000, 64.0)
+    assert type(K) is int and K == n_segments(1000, 64) == _count_segments(1000, 64)
 
 
 def test_welch_along_either_axis_is_scipys_hann_50_percent_density_estimate():

@@ -419,3 +419,20 @@ def test_output_rms_in_a_band_away_from_the_narrow_peaks_needs_the_uniform_grid(
     got = output_rms(Y32, V, psd, band_hz=band, outputs="all")
     assert got.band_hz == band
     np.testing.assert_allclose(got.rms, expected, rtol=1e-10)
+
+
+def test_a_nan_on_one_side_only_is_a_disagreement():
+    # Found by this file's mutation run: nanmax skipped NaN, so a statistic edited to NaN (or a NaN
+    # recomputation) agreed. NaN rows in both (a growth run's stopped realisations) still agree.
+    rec = _stats(np.random.default_rng(7))
+    both = _copy(rec)
+    both["mean_square"][1] = rec["mean_square"][1] = np.nan
+    assert compare_statistics(both, rec, "float64") == []
+    for key, where in (("mean_square", (0, 0)), ("welch_psd", (2, 5)), ("welch_band_mean_square", (2, 1))):
+        for side in ("stored", "recomputed"):
+            a, b = _copy(rec), _copy(rec)
+            (a if side == "stored" else b)[key][where] = np.nan
+            problems = compare_statistics(a, b, "float64")
+            name = key.replace("welch_", "welch/")
+            assert problems == [f"statistics/{name} is NaN where its recomputation from the histories is not, "
+                                "or the reverse, at 1 entries"], (key, side)

@@ -41,7 +41,8 @@ def statistics_from_histories(run, plan, stored: dict | None = None) -> dict:
     """The statistics of :attr:`simulator.io.runs.Run.statistics` that validation reads, recomputed.
 
     The Welch segment length and decimation are the file's own (``stored``, its statistics) where
-    it states them (files of earlier versions used other settings), else the plan's.
+    it states its segment length (files of earlier versions used other settings; one that states no
+    decimation was not decimated: 1), else the plan's.
 
     Returns ``mean_square`` (N, n_y), ``welch_frequency``, ``welch_psd`` (n_y + 2, n_f),
     ``welch_band_mean_square`` (N, n_y + 2), ``welch_nperseg``, ``welch_segments``,
@@ -93,6 +94,11 @@ def compare_statistics(stored: dict, recomputed: dict, dtype: str) -> list[str]:
         if a.shape != b.shape:
             problems.append(f"statistics/{key.replace('welch_', 'welch/')} has shape {a.shape}, the histories "
                             f"give {b.shape}")
+            continue
+        nan_apart = int(np.count_nonzero(np.isnan(a) != np.isnan(b)))
+        if nan_apart:  # NaN rows (stopped or unwritten realisations) must be NaN in both
+            problems.append(f"statistics/{key.replace('welch_', 'welch/')} is NaN where its recomputation from "
+                            f"the histories is not, or the reverse, at {nan_apart} entries")
             continue
         scale = np.abs(b) if key != "welch_psd" else np.abs(b).max(axis=-1, keepdims=True)
         scale = np.maximum(scale, np.finfo(float).tiny)

@@ -28,18 +28,23 @@ HANN_BIN_CORRELATION = (4.0 / 9.0, 1.0 / 36.0)
 
 def n_segments(n: int, nperseg: int) -> int:
     """Number K of 50 %-overlapping segments of length nperseg (even) in n samples."""
-    _check_even(nperseg)
+    nperseg = _check_even(nperseg)
     if n < nperseg:
         raise InputError(f"Welch segments of {nperseg} samples need at least that many samples (have {n})")
     step = nperseg // 2
     return (n - nperseg) // step + 1
 
 
-def _check_even(nperseg) -> None:
+def _check_even(nperseg) -> int:
     # 50 % overlap exactly (and so scipy.signal.welch's segments, and hann_edof's correlation 1/18)
     # only for an even length: an odd one would step by nperseg // 2 here and nperseg - nperseg // 2 there
-    if isinstance(nperseg, bool) or int(nperseg) != nperseg or nperseg < 2 or int(nperseg) % 2:
+    try:
+        ok = not isinstance(nperseg, bool) and float(nperseg).is_integer() and nperseg >= 2 and int(nperseg) % 2 == 0
+    except (TypeError, ValueError, OverflowError):
+        ok = False
+    if not ok:
         raise InputError(f"Welch segment length nperseg = {nperseg!r} must be an even integer >= 2 (50 % overlap)")
+    return int(nperseg)
 
 
 def hann_edof(K: int) -> float:
