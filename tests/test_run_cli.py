@@ -77,6 +77,13 @@ def test_simulate_out_validate_export(capsys, tmp_path):
     assert csv.stat().st_size > 0
     code, _, err = run(capsys, "simulate", SMOKE, "--out", str(out), "--quiet")
     assert code == 2 and "--force" in err
+    # Options that would change the scenario or a fresh run do not apply to a run file: one line,
+    # exit 2 (they were silently ignored); --threads and --json are fine.
+    for extra in (["--set", "simulation.realisations=3"], ["--seed", "4"], ["--speed", "150"],
+                  ["--realisations", "2", "--level", "high"]):
+        code, _, err = run(capsys, "validate", str(out), *extra)
+        assert code == 2 and "not for a run file" in err and extra[0] in err and len(err.strip().splitlines()) == 1
+    assert run(capsys, "validate", str(out), "--threads", "1", "--json")[0] == 0
 
 
 def test_validate_rejects_other_and_truncated_files(capsys, tmp_path):

@@ -91,6 +91,24 @@ def file_validation(path):
     return plan, report, problems, source
 
 
+#: Options that change a scenario or a fresh run: a run file is validated as it was run.
+_RUN_OPTIONS = (("overrides", "--set"), ("speed", "--speed"), ("psd", "--psd"), ("level", "--level"),
+                ("convention", "--convention"), ("realisations", "--realisations"), ("duration", "--duration"),
+                ("seed", "--seed"), ("integrator", "--method"), ("dt", "--dt"), ("warm_up", "--warm-up"),
+                ("outputs", "--outputs"), ("nonlinear", "--nonlinear"), ("allow_large", "--allow-large"),
+                ("allow_unstable", "--allow-unstable"), ("speeds", "--speeds"), ("out", "--out"))
+
+
+def _refuse_run_options(args) -> None:
+    """One line for scenario or run options given with a run file (they were silently ignored)."""
+    from simulator.errors import InputError
+
+    given = [flag for dest, flag in _RUN_OPTIONS if getattr(args, dest, None) not in (None, False, [], ())]
+    if given:
+        raise InputError(f"{', '.join(given)}: not for a run file ({args.scenario}), which is validated as it was "
+                         "run from the scenario stored in it; give a scenario to validate a fresh run")
+
+
 def _check_against_scenario(path, runf, plan) -> None:
     """The attributes a run file states against what its own scenario plans: one line for a contradiction."""
     from simulator.errors import InputError
@@ -159,6 +177,7 @@ def run(args) -> int:
     if args.report:
         check_output_dir(args.report, "--report")  # before any work
     if args.scenario and Path(args.scenario).suffix.lower() in (".h5", ".hdf5"):
+        _refuse_run_options(args)
         plan, report, problems, source = file_validation(args.scenario)
         payload = {**report.as_dict(), "statistics_source": source, "integrity_problems": problems}
         if problems:
