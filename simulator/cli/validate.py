@@ -58,8 +58,9 @@ def file_validation(path):
 
     with open_run(path, require_statistics=False) as runf:
         scenario = parse_scenario(runf.scenario_text, f"{path} (scenario)", opens_files=False)
-        if runf.psd_table is not None:  # a tabulated spectrum: the table stored with the run
-            scenario = dataclasses.replace(scenario, psd_table=runf.psd_table)
+        table = runf.psd_table  # read (and checked) once
+        if table is not None:  # a tabulated spectrum: the table stored with the run
+            scenario = dataclasses.replace(scenario, psd_table=table)
         _linear_only(scenario)
         plan = plan_from_scenario(scenario)
         export = "export_of" in runf.metadata  # a selection of a run: its scenario describes the source

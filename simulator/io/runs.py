@@ -160,6 +160,27 @@ def _write_psd_table(f: h5py.File, psd) -> None:
                    data=table.S)
 
 
+def read_psd_table_group(f, source: str):
+    """The stored table of a tabulated spectrum (``track_psd_table/`` of an open run file), or None.
+
+    Returns a :class:`~simulator.io.psd_table.PSDTable`, checked as a table is (one line naming
+    ``source`` if the group is damaged).
+    """
+    from simulator.io.psd_table import PSDTable
+    from simulator.track.psd import TabulatedPSD
+
+    g = f.get("track_psd_table")
+    if g is None:
+        return None
+    try:
+        table = PSDTable(np.asarray(g["wavenumber"][()], dtype=float), np.asarray(g["psd"][()], dtype=float),
+                         str(h5.plain(g.attrs["convention"])), f"{source} (track_psd_table)")
+        TabulatedPSD(table.wavenumber, table.psd, convention=table.convention)  # the checks of a table
+    except (KeyError, OSError, ValueError, TypeError, InputError) as exc:
+        raise InputError(f"{source!r}: its track_psd_table is damaged ({h5.one_line(exc)})") from None
+    return table
+
+
 class _TimeAxis:
     """k * dt for k in [k0, k0 + n), sliceable without materialising it."""
 
@@ -471,12 +492,12 @@ class RunWriter:
                            want["track_psd_factor"]))
         table = tabulated_base(self.plan.psd)
         if table is not None:  # the table itself, point by point: a change anywhere splits the run in two
-            g = f.get("track_psd_table")
-            if g is None:
+            stored = read_psd_table_group(f, name)
+            if stored is None:
                 raise InputError(f"cannot resume {name!r}: it stores no PSD table (written before run files "
                                  "did), so the table cannot be checked; start again with --force")
-            same = (str(h5.plain(g.attrs.get("convention"))) == table.convention
-                    and np.array_equal(g["wavenumber"][()], table.Omega) and np.array_equal(g["psd"][()], table.S))
+            same = (stored.convention == table.convention and np.array_equal(stored.wavenumber, table.Omega)
+                    and np.array_equal(stored.psd, table.S))
             if not same:
                 src = self.plan.scenario["track.psd_file"] if self.plan.scenario is not None else "this run's"
                 raise InputError(f"cannot resume {name!r}: the PSD table ({src}) differs from the one the run "
@@ -843,20 +864,7 @@ class Run:
     @property
     def psd_table(self):
         """The stored table of a tabulated spectrum (:class:`~simulator.io.psd_table.PSDTable`), or None."""
-        from simulator.io.psd_table import PSDTable
-
-        g = self.file.get("track_psd_table")
-        if g is None:
-            return None
-        from simulator.track.psd import TabulatedPSD
-
-        try:
-            table = PSDTable(np.asarray(g["wavenumber"][()], dtype=float), np.asarray(g["psd"][()], dtype=float),
-                             str(h5.plain(g.attrs["convention"])), f"{self.path} (track_psd_table)")
-            TabulatedPSD(table.wavenumber, table.psd, convention=table.convention)  # the checks of a table
-        except (KeyError, OSError, ValueError, TypeError, InputError) as exc:
-            raise InputError(f"{str(self.path)!r}: its track_psd_table is damaged ({h5.one_line(exc)})") from None
-        return table
+        return read_psd_table_group(self.file, str(self.path))
 
     @property
     def time(self) -> np.ndarray:
