@@ -24,6 +24,7 @@ from simulator.model.matrices import (
     stiffness_matrix,
 )
 from simulator.model.parameters import BogieParameters
+from simulator.model.vehicle import as_model
 
 if TYPE_CHECKING:  # the spectra live in the layer above (simulator.track); any object with their interface works
     from simulator.track.psd import TrackPSD
@@ -88,12 +89,54 @@ def frequency_response(p: BogieParameters, V: float, f) -> FrequencyResponse:
     """
     f = _frequencies(f)
     w = 2.0 * math.pi * f
+    model = as_model(p)
+    if model is not None:
+        X = vehicle_state_response(model, V, f)
+        q = X[:, :model.n_q]
+        return FrequencyResponse(f, q, q @ _point_matrix(model).T, float(V))
     M, C, K, E = mass_matrix(p), damping_matrix(p, V), stiffness_matrix(p), input_matrix(p)
     Z = -(w**2)[:, None, None] * M + 1j * w[:, None, None] * C + K
     u = input_phasor(w, p.a, V)  # (n_f, 2)
     F = u @ E.T  # (n_f, 6)
     q = np.linalg.solve(Z, F[..., None])[..., 0]
     return FrequencyResponse(f, q, q @ output_matrix(p).T, float(V))
+
+
+def _point_matrix(model) -> np.ndarray:
+    """(n_points, n_q): the lateral displacement of a vehicle's acceleration points over q."""
+    from simulator.model.vehicle import coordinate_index, point_jacobian
+
+    index = coordinate_index(model.vehicle)
+    pts = model.vehicle.points
+    return np.array([point_jacobian(model.vehicle, p.body, p.point, index)[1] for p in pts]).reshape(len(pts),
+                                                                                                   model.n_q)
+
+
+def vehicle_state_response(model, V: float, f) -> np.ndarray:
+    """X (n_f, n_x): the state x = [q, q', s] of a vehicle per unit alignment amplitude at its
+    reference point, X = (i w I - A)^-1 B U, U_k = exp(i w x_k / V) (wheelset k at x_k).
+
+    Solved in A's eigenbasis (one decomposition for every frequency), or frequency by frequency
+    when the eigenvectors are ill-conditioned (cond > 1e8).
+    """
+    f = _frequencies(f)
+    w = 2.0 * math.pi * f
+    A, B = model.first_order(V)
+    rhs = model.input_phasor(w, V) @ B.T
+    z = 1j * w
+    lam, vec = np.linalg.eig(A)
+    if np.isfinite(cond := np.linalg.cond(vec)) and cond < 1e8:
+        return ((rhs @ np.linalg.inv(vec).T) / (z[:, None] - lam[None, :])) @ vec.T
+    Z = z[:, None, None] * np.eye(A.shape[0]) - A
+    return np.linalg.solve(Z, rhs[..., None])[..., 0]
+
+
+def _vehicle_outputs(model, V: float, f, outputs):
+    """(outputs, H_y (n_f, n_y)) of a vehicle's selected outputs: C X + D U."""
+    ss = model.state_space(V, outputs)
+    X = vehicle_state_response(model, V, f)
+    U = model.input_phasor(2.0 * math.pi * _frequencies(f), V)
+    return ss.outputs, X @ ss.C.T + U @ ss.D.T
 
 
 def input_phasor(w, a: float, V: float) -> np.ndarray:
@@ -196,6 +239,10 @@ def output_response(p: BogieParameters, V: float, f, outputs=None) -> OutputResp
     outputs : None, "all", str or sequence
         :func:`simulator.model.outputs.resolve_outputs`.
     """
+    model = as_model(p)
+    if model is not None:
+        outs, H = _vehicle_outputs(model, V, f, outputs)
+        return OutputResponse(_frequencies(f), H, outs, float(V))
     outs, idx, need_kin = _selection(outputs)
     resp, kin = _groups(p, V, f, need_kin)
     acc = -(resp.omega**2)[:, None] * resp.points
@@ -210,6 +257,10 @@ def output_psd(p: BogieParameters, V: float, psd: TrackPSD, f, outputs=None) -> 
     frame accelerations exactly eq. (17), omega^4 G ``|H|^2`` (as
     :func:`acceleration_psd`).
     """
+    model = as_model(p)
+    if model is not None:
+        _, H = _vehicle_outputs(model, V, f, outputs)
+        return psd.one_sided_per_hz(_frequencies(f), V)[:, None] * np.abs(H) ** 2
     outs, idx, need_kin = _selection(outputs)
     resp, kin = _groups(p, V, f, need_kin)
     S = psd.one_sided_per_hz(resp.frequency_hz, V)
@@ -345,11 +396,16 @@ def output_rms(
         ``weight(f)`` [1]: a power gain multiplying the PSD (a filter's ``|H(f)|^2``),
         for the r.m.s. of the filtered outputs.
     """
-    outs, idx, need_kin = _selection(outputs)
+    model = as_model(p)
     lo, hi = effective_band(V, band_hz, wavelength_band_m)
     f, w = _quadrature(p, V, lo, hi)
     if weight is not None:
         w = w * np.asarray(weight(f), dtype=float)
+    if model is not None:
+        outs, H = _vehicle_outputs(model, V, f, outputs)
+        ms = w @ (psd.one_sided_per_hz(f, V)[:, None] * np.abs(H) ** 2)
+        return OutputRMS(outs, np.sqrt(ms), (lo, hi), psd.convention, float(V))
+    outs, idx, need_kin = _selection(outputs)
     resp, kin = _groups(p, V, f, need_kin)
     S = psd.one_sided_per_hz(resp.frequency_hz, V)
     # The two groups are integrated separately (same shapes whatever the selection).
@@ -415,7 +471,8 @@ def rms_acceleration(
 
 
 def peak_frequency(p: BogieParameters, V: float, f_max: float = 20.0) -> float:
-    """Frequency [Hz] of the largest ``|H|`` of the frame's lateral displacement at its centre."""
+    """Frequency [Hz] of the largest ``|H|`` of the frame's lateral displacement at its centre
+    (a vehicle: of its first acceleration point's, the floor above the front bogie for the coach)."""
     from scipy.optimize import minimize_scalar
 
     from simulator.model.stability import eigenvalues

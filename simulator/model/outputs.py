@@ -102,8 +102,9 @@ _ACCELERATIONS = OUTPUTS[:3]
 _OTHERS = OUTPUTS[3:]
 
 
-def resolve_outputs(selection=None) -> tuple[Output, ...]:
-    """The outputs named by ``selection``, in the order of :data:`OUTPUTS`.
+def resolve_outputs(selection=None, *, available: tuple | None = None, default: tuple | None = None
+                    ) -> tuple[Output, ...]:
+    """The outputs named by ``selection``, in the order of :data:`OUTPUTS` (or of ``available``).
 
     Parameters
     ----------
@@ -111,34 +112,39 @@ def resolve_outputs(selection=None) -> tuple[Output, ...]:
         None: :data:`DEFAULT_OUTPUTS`; ``"all"``: every output; a comma-separated
         string or a sequence of names. A name may also be a quantity without its
         location (``guiding_force`` = both wheelsets).
+    available, default : tuple, optional
+        Another vehicle's outputs and default selection
+        (:attr:`simulator.model.vehicle.VehicleModel.outputs`); default the paper's bogie's.
 
     Raises
     ------
     InputError
         An unknown name (with the closest known names), or an empty selection.
     """
+    every = OUTPUTS if available is None else tuple(available)
+    by_name = {o.name: o for o in every}
     if selection is None:
-        names = list(DEFAULT_OUTPUTS)
+        names = list(DEFAULT_OUTPUTS if default is None else default)
     elif isinstance(selection, str):
         names = [s.strip() for s in selection.split(",") if s.strip()]
     else:
         names = [str(s).strip() for s in selection]
     if names == ["all"]:
-        return OUTPUTS
+        return every
     if not names:
         raise InputError("the output selection is empty; give output names (comma-separated) or 'all'")
     chosen = set()
-    quantities = {o.quantity for o in OUTPUTS}
+    quantities = {o.quantity for o in every}
     for n in names:
-        if n in BY_NAME:
+        if n in by_name:
             chosen.add(n)
         elif n in quantities:
-            chosen.update(o.name for o in OUTPUTS if o.quantity == n)
+            chosen.update(o.name for o in every if o.quantity == n)
         else:
-            close = difflib.get_close_matches(n, list(BY_NAME) + sorted(quantities), n=3, cutoff=0.6)
+            close = difflib.get_close_matches(n, list(by_name) + sorted(quantities), n=3, cutoff=0.6)
             hint = f"; did you mean {' or '.join(close)}?" if close else ""
-            raise InputError(f"unknown output {n!r}{hint} (known: 'all', {', '.join(BY_NAME)})")
-    return tuple(o for o in OUTPUTS if o.name in chosen)
+            raise InputError(f"unknown output {n!r}{hint} (known: 'all', {', '.join(by_name)})")
+    return tuple(o for o in every if o.name in chosen)
 
 
 def output_names(outputs) -> tuple[str, ...]:

@@ -10,6 +10,13 @@ import numpy as np
 from simulator.errors import InputError
 from simulator.model.matrices import COORDINATES, state_space
 from simulator.model.parameters import BogieParameters
+from simulator.model.vehicle import as_model
+
+
+def _state_matrix(p, V: float) -> np.ndarray:
+    """A(V) of the paper's bogie (:class:`BogieParameters`) or of any vehicle (:mod:`simulator.model.vehicle`)."""
+    model = as_model(p)
+    return state_space(p, V).A if model is None else model.first_order(V)[0]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -40,6 +47,12 @@ class Modes:
     shapes : ndarray of complex, shape (n_modes, 6)
         The displacement part of each mode shape, angles scaled by a [m per m],
         normalised so that its largest component is 1 (phase 0).
+    coordinates : tuple of str
+        The coordinates of ``shares`` and ``shapes`` (the paper's bogie: :data:`COORDINATES`; a
+        vehicle: ``<body>.<coordinate>``, angles scaled by each body's angle scale).
+    mode_names : tuple of str or None
+        A vehicle's modes named by body and coordinate (:func:`vehicle_mode_names`); None: the
+        paper's bogie, named by :func:`mode_name`.
     """
 
     speed: float
@@ -50,13 +63,22 @@ class Modes:
     dominant: tuple[str, ...]
     shares: np.ndarray
     shapes: np.ndarray | None = None
+    coordinates: tuple = COORDINATES
+    mode_names: tuple | None = None
+
+    @property
+    def hunting_index(self) -> int:
+        """The slowest-decaying oscillatory mode (the one that crosses the axis at V_c), -1 if none."""
+        osc = [i for i, f in enumerate(self.frequency_hz) if f > 0]
+        return min(osc, key=lambda i: -self.eigenvalues[i].real) if osc else -1
 
     @property
     def names(self) -> tuple[str, ...]:
         """Each mode named by its shape (:func:`mode_name`); the slowest-decaying oscillatory one is
         the hunting mode (the one that crosses the axis at V_c)."""
-        osc = [i for i, f in enumerate(self.frequency_hz) if f > 0]
-        hunting = min(osc, key=lambda i: -self.eigenvalues[i].real) if osc else -1
+        if self.mode_names is not None:
+            return self.mode_names
+        hunting = self.hunting_index
         return tuple(mode_name(self.shares[i], self.shapes[i] if self.shapes is not None else None,
                                hunting=i == hunting) for i in range(len(self.eigenvalues)))
 
@@ -67,40 +89,113 @@ class Modes:
 
 
 def eigenvalues(p: BogieParameters, V: float) -> np.ndarray:
-    """All 12 eigenvalues of the state matrix at speed V [m/s], in [1/s]."""
-    return np.linalg.eigvals(state_space(p, V).A)
+    """All eigenvalues of the state matrix at speed V [m/s], in [1/s] (12 for the paper's bogie).
+
+    ``p`` is the paper's :class:`BogieParameters` or any vehicle (:mod:`simulator.model.vehicle`),
+    as for every function of this module.
+    """
+    return np.linalg.eigvals(_state_matrix(p, V))
 
 
 def largest_real_part(p: BogieParameters, V: float) -> float:
-    """max Re(lambda) over the 12 eigenvalues at speed V [m/s], in [1/s]."""
+    """max Re(lambda) over the eigenvalues at speed V [m/s], in [1/s]."""
     return float(eigenvalues(p, V).real.max())
 
 
 def modes(p: BogieParameters, V: float) -> Modes:
-    """Frequencies, damping ratios and dominant coordinates of the modes at speed V [m/s]."""
-    lam, vec = np.linalg.eig(state_space(p, V).A)
+    """Frequencies, damping ratios and dominant coordinates of the modes at speed V [m/s].
+
+    A vehicle's modes (and a Maxwell element's internal states' real modes) are named by
+    body and coordinate (:func:`vehicle_mode_names`); the shapes cover the coordinates q.
+    """
+    model = as_model(p)
+    lam, vec = np.linalg.eig(_state_matrix(p, V))
     keep = lam.imag >= -1e-12 * np.abs(lam)
+    n_q = 6 if model is None else model.n_q
+    # A mode of a Maxwell element's strokes alone (the two yaw dampers of a bogie relaxing against
+    # each other) moves no coordinate: its q and q' parts are rounding noise.
+    internal = np.linalg.norm(vec[:2 * n_q], axis=0) <= 1e-8 * np.linalg.norm(vec, axis=0)
     # Real eigenvalues appear once; complex pairs keep the positive member.
-    lam, vec = lam[keep], vec[:6, keep]
-    scale = np.array([1.0, p.a, 1.0, p.a, 1.0, p.a])[:, None]
+    lam, vec, internal = lam[keep], vec[:n_q, keep], internal[keep]
+    if model is None:
+        scale = np.array([1.0, p.a, 1.0, p.a, 1.0, p.a])[:, None]
+        coords = COORDINATES
+    else:
+        scale, coords = model.mode_scales[:, None], model.coordinates
     energy = np.abs(vec * scale) ** 2
     shares = (energy / energy.sum(axis=0)).T
     mag = np.abs(lam)
     zeta = np.where(mag > 0, -lam.real / np.where(mag > 0, mag, 1.0), 1.0)
     order = np.argsort(zeta, kind="stable")
-    lam, shares, zeta = lam[order], shares[order], zeta[order]
+    lam, shares, zeta, internal = lam[order], shares[order], zeta[order], internal[order]
     shapes = (vec * scale)[:, order].T
     shapes = shapes / shapes[np.arange(len(shapes)), np.abs(shapes).argmax(axis=1)][:, None]
-    return Modes(
+    m = Modes(
         speed=float(V),
         eigenvalues=lam,
         frequency_hz=np.abs(lam.imag) / (2 * math.pi),
         natural_frequency_hz=np.abs(lam) / (2 * math.pi),
         damping_ratio=zeta,
-        dominant=tuple(COORDINATES[i] for i in shares.argmax(axis=1)),
+        dominant=tuple(coords[i] for i in shares.argmax(axis=1)),
         shares=shares,
         shapes=shapes,
+        coordinates=tuple(coords),
     )
+    if model is None:
+        return m
+    return dataclasses.replace(m, mode_names=vehicle_mode_names(model, m, internal))
+
+
+_MOTION = {"y": "lateral", "psi": "yaw", "phi": "roll"}
+
+
+def _group_shares(kinds, shares) -> dict:
+    group = {}
+    for j, k in enumerate(kinds):
+        group[k] = group.get(k, 0.0) + shares[j]
+    return group
+
+
+def vehicle_mode_names(model, m: Modes, internal=None) -> tuple[str, ...]:
+    """Each mode of a vehicle named by its shape: the kind of body that moves most (carbody, frames,
+    wheelsets), its motions (every coordinate kind above a quarter of that group's share), and for a
+    group of several bodies whether its two largest move in phase (their dominant coordinate's phases
+    within 90 degrees) or in anti-phase. "hunting: " marks the least damped oscillatory mode in
+    which the wheelsets move most (the kinematic oscillation, the mode that crosses the axis at V_c;
+    a carbody's low-frequency sway can be less damped at a speed without being it). A mode that
+    moves no coordinate (``internal``: a Maxwell element's strokes relaxing) is named so."""
+    bodies = {b.name: b for b in model.vehicle.bodies}
+    owner = [c.rsplit(".", 1) for c in model.coordinates]
+    kinds = [bodies[b].kind for b, _ in owner]
+    plural = {k: sum(1 for b in bodies.values() if b.kind == k) > 1 for k in set(kinds)}
+    internal = np.zeros(len(m.eigenvalues), dtype=bool) if internal is None else np.asarray(internal)
+    wheel = [i for i, f in enumerate(m.frequency_hz) if f > 0 and not internal[i]
+             and max((g := _group_shares(kinds, m.shares[i])), key=g.get) == "wheelset"]
+    hunting = min(wheel, key=lambda i: -m.eigenvalues[i].real) if wheel else -1
+    names = []
+    for i in range(len(m.eigenvalues)):
+        sh, shape = m.shares[i], m.shapes[i]
+        if internal[i] or not np.all(np.isfinite(sh)):
+            names.append("internal: Maxwell element strokes (no coordinate moves)")
+            continue
+        group = _group_shares(kinds, sh)
+        kind = max(group, key=group.get)
+        per = {}
+        for j, ((_, c), k) in enumerate(zip(owner, kinds)):
+            if k == kind:
+                per[c] = per.get(c, 0.0) + sh[j]
+        total = sum(per.values())
+        main = max(per, key=per.get)
+        motion = " and ".join(_MOTION[c] for c in ("y", "psi", "phi") if per.get(c, 0.0) > 0.25 * total) or _MOTION[main]
+        phase = ""
+        if plural[kind]:
+            cols = sorted((j for j, ((_, c), k) in enumerate(zip(owner, kinds)) if k == kind and c == main),
+                          key=lambda j: -abs(shape[j]))
+            if len(cols) >= 2 and abs(shape[cols[0]]) > 1e-3 and abs(shape[cols[1]]) > 1e-3:
+                phase = ", in phase" if np.real(shape[cols[0]] * np.conj(shape[cols[1]])) > 0 else ", in anti-phase"
+        label = kind + ("s" if plural[kind] else "")
+        names.append(("hunting: " if i == hunting else "") + f"{label} {motion}{phase}")
+    return tuple(names)
 
 
 def mode_name(shares: np.ndarray, shape: np.ndarray | None = None, *, hunting: bool = False) -> str:
@@ -158,13 +253,13 @@ class CriticalSpeed:
 def _speed_decomposition(p: BogieParameters) -> tuple[np.ndarray, np.ndarray]:
     # The creep damping is the only speed dependence and goes as 1/V, so
     # A(V) = X + Y / V exactly; two evaluations give X and Y.
-    A1, A2 = state_space(p, 1.0).A, state_space(p, 2.0).A
+    A1, A2 = _state_matrix(p, 1.0), _state_matrix(p, 2.0)
     Y = 2.0 * (A1 - A2)
     return A1 - Y, Y
 
 
 def _growth(X: np.ndarray, Y: np.ndarray, V: np.ndarray) -> np.ndarray:
-    """max Re(lambda) of A = X + Y / V for stacks X, Y [n, 12, 12] and speeds V [n, m]."""
+    """max Re(lambda) of A = X + Y / V for stacks X, Y [n, N, N] and speeds V [n, m]."""
     A = X[:, None] + Y[:, None] / V[:, :, None, None]
     return np.linalg.eigvals(A).real.max(axis=-1)
 
