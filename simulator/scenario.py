@@ -19,6 +19,7 @@ from simulator.engine.methods import METHODS
 from simulator.errors import InputError
 from simulator.model.outputs import DEFAULT_OUTPUTS, resolve_outputs
 from simulator.model.parameters import MAGNITUDE_RANGE, PARAMETER_INFO, BogieParameters, magnitude_range
+from simulator.model.vehicles import DEFAULT_VEHICLE, VEHICLES
 from simulator.track.psd import CONVENTIONS, SPECTRA
 
 #: Name of the built-in default scenario (package data, same text as scenarios/y32-200kmh.toml).
@@ -49,8 +50,8 @@ def _choice(options) -> tuple[Callable[[Any], bool], str]:
 
 
 def _outputs_ok(v) -> bool:
-    resolve_outputs(v)  # raises InputError naming the unknown output (with suggestions)
-    return True
+    # The names are checked against the chosen vehicle's outputs once the scenario is complete (_finish).
+    return isinstance(v, str) or all(isinstance(x, str) for x in v)
 
 
 def _all_levels() -> tuple[str, ...]:
@@ -136,8 +137,26 @@ def _parameter_key(name: str, unit: str, doc: str, kind: str) -> Key:
                + f" (a factor {MAGNITUDE_RANGE:.0e} around the Y32's)", f"{doc} [{unit}]")
 
 
+SCHEMA["vehicle.model"] = Key(str, DEFAULT_VEHICLE, *_choice(tuple(VEHICLES)),
+                              "the built-in vehicle (bogie vehicles lists them); its parameters are vehicle.NAME")
 for _name, (_unit, _doc, _kind) in PARAMETER_INFO.items():
     SCHEMA[f"vehicle.{_name}"] = _parameter_key(_name, _unit, _doc, _kind)
+
+
+def _vehicle_key(unit: str, doc: str, kind: str, default: float) -> Key:
+    check, accepted = {"positive": (_positive, "a number > 0"), "non-negative": (_non_negative, "a number >= 0"),
+                       "finite": (math.isfinite, "a finite number")}[kind]
+    return Key(_num, default, check, f"{accepted} [{unit}]", f"{doc} [{unit}]")
+
+
+#: Parameters of the other built-in vehicles (the coach's carbody and secondary suspension).
+VEHICLE_KEYS: dict[str, set] = {name: {f"vehicle.{k}" for k in vt.parameters} for name, vt in VEHICLES.items()}
+for _vt in VEHICLES.values():
+    for _name, (_unit, _doc, _kind, _default) in _vt.parameters.items():
+        if f"vehicle.{_name}" not in SCHEMA:
+            SCHEMA[f"vehicle.{_name}"] = _vehicle_key(_unit, _doc, _kind, _default)
+#: Every bare parameter name (``--set c_yd=0`` means ``vehicle.c_yd``).
+VEHICLE_PARAMETERS = tuple(k.split(".", 1)[1] for k in SCHEMA if k.startswith("vehicle.") and k != "vehicle.model")
 
 TABLES = ("vehicle", "track", "simulation", "contact", "assessment", "sweep")
 
@@ -170,10 +189,53 @@ class Scenario:
         return self.values[key]
 
     @property
+    def vehicle_name(self) -> str:
+        """``vehicle.model``: the built-in vehicle's name."""
+        return self.values.get("vehicle.model", DEFAULT_VEHICLE)
+
+    @property
     def vehicle(self) -> BogieParameters:
-        """The bogie parameters."""
+        """The paper's bogie parameters (``vehicle.model = "y32-bogie"``).
+
+        Raises
+        ------
+        InputError
+            For another vehicle: the commands that read this run the paper's bogie only
+            (:attr:`vehicle_model` is any vehicle's).
+        """
+        if self.vehicle_name != DEFAULT_VEHICLE:
+            raise InputError(f"{self.source}: vehicle.model = {self.vehicle_name!r}: this command runs the paper's "
+                             f"bogie ({DEFAULT_VEHICLE}) only so far; modes, critical-speed, predict, parameters and "
+                             "vehicles take any vehicle")
         return BogieParameters.from_mapping(
-            {k.split(".", 1)[1]: v for k, v in self.values.items() if k.startswith("vehicle.")})
+            {k.split(".", 1)[1]: v for k, v in self.values.items() if k in VEHICLE_KEYS[DEFAULT_VEHICLE]})
+
+    @property
+    def vehicle_model(self):
+        """The vehicle of the model layer: the paper's :class:`BogieParameters` for ``y32-bogie`` (its
+        closed-form matrices, the paper's numbers to the bit), else the built-in
+        :class:`~simulator.model.vehicle.Vehicle` with the scenario's parameters."""
+        if self.vehicle_name == DEFAULT_VEHICLE:
+            return self.vehicle
+        return VEHICLES[self.vehicle_name].make(self.vehicle_parameters)
+
+    @property
+    def outputs(self) -> tuple:
+        """``simulation.outputs`` resolved against the vehicle's outputs (:class:`~simulator.model.outputs.Output`);
+        another vehicle than the paper's bogie, with the paper's default selection, gets its own default."""
+        value = self.values["simulation.outputs"]
+        if self.vehicle_name == DEFAULT_VEHICLE:
+            return resolve_outputs(value)
+        from simulator.model.vehicle import VehicleModel
+
+        model = VehicleModel(self.vehicle_model)
+        return model.resolve_outputs(None if value == list(DEFAULT_OUTPUTS) else value)
+
+    @property
+    def vehicle_parameters(self) -> dict:
+        """``{symbol: value}`` of the chosen vehicle's parameters."""
+        keys = VEHICLE_KEYS[self.vehicle_name]
+        return {k.split(".", 1)[1]: v for k, v in self.values.items() if k in keys}
 
     @property
     def contact(self):
@@ -257,10 +319,11 @@ class Scenario:
         """The full scenario as TOML text, every key written (the file's provenance)."""
         lines = [f"# bogie-hunting scenario (source: {self.source})",
                  f"speed_km_h = {toml_value(self.values['speed_km_h'])}"]
+        own = VEHICLE_KEYS[self.vehicle_name] | {"vehicle.model"}
         for table in TABLES[:-1]:
             lines.append(f"\n[{table}]")
             for key, value in self.values.items():
-                if key.startswith(table + "."):
+                if key.startswith(table + ".") and (table != "vehicle" or key in own):
                     lines.append(f"{key.split('.', 1)[1]} = {toml_value(value)}")
         if self.sweep:
             lines.append("\n[sweep]")
@@ -293,10 +356,10 @@ def toml_value(v: Any) -> str:
 
 def canonical_key(key: str) -> str:
     """Full dotted name of a key; bare vehicle parameters expand to ``vehicle.NAME``."""
-    if key in PARAMETER_INFO:
+    if key in VEHICLE_PARAMETERS:
         return f"vehicle.{key}"
     if key not in SCHEMA:
-        raise InputError(f"unknown scenario key {key!r}{did_you_mean(key, [*SCHEMA, *PARAMETER_INFO])}; known: "
+        raise InputError(f"unknown scenario key {key!r}{did_you_mean(key, [*SCHEMA, *VEHICLE_PARAMETERS])}; known: "
                          f"{', '.join(SCHEMA)}")
     return key
 
@@ -400,6 +463,15 @@ def _line_of(text: str, table: str | None, key: str) -> int | None:
 
 
 def _finish(s: Scenario) -> Scenario:
+    own = VEHICLE_KEYS[s.vehicle_name]
+    for key, value in s.values.items():
+        if key.startswith("vehicle.") and key != "vehicle.model" and key not in own and value != SCHEMA[key].default:
+            users = [n for n, keys in VEHICLE_KEYS.items() if key in keys]
+            raise InputError(f"{s.source}: {key} = {value!r} is a parameter of {', '.join(users)}, not of "
+                             f"vehicle.model = {s.vehicle_name!r}")
+    if s.vehicle_name != DEFAULT_VEHICLE:
+        VEHICLES[s.vehicle_name].make(s.vehicle_parameters)  # the description's own checks (one line each)
+    s.outputs  # every output name known to the vehicle (one line naming an unknown one, with suggestions)
     lam_min, lam_max = s.values["track.wavelength_min_m"], s.values["track.wavelength_max_m"]
     if lam_min >= lam_max:
         raise InputError(f"{s.source}: track.wavelength_min_m = {lam_min!r} must be below "

@@ -15,7 +15,9 @@ from simulator.scenario import default_scenario_text, load_scenario
 
 SHIPPED = sorted(p.name for p in SCENARIOS.glob("*.toml"))
 SWEEPS = [n for n in SHIPPED if load_scenario(SCENARIOS / n).sweep]
-SINGLE = [n for n in SHIPPED if n not in SWEEPS]
+SINGLE = [n for n in SHIPPED if n not in SWEEPS and load_scenario(SCENARIOS / n).vehicle_name == "y32-bogie"]
+#: Scenarios of other vehicles: the frequency domain takes them; the time domain runs the paper's bogie only.
+OTHER_VEHICLES = [n for n in SHIPPED if n not in SWEEPS and n not in SINGLE]
 SHORT = ["--set", "simulation.duration_s=2.0", "--set", "simulation.warm_up_s=0.5", "--set", "simulation.dt_s=0.002"]
 
 
@@ -68,6 +70,19 @@ def test_single_scenarios_simulate_and_predict(name, capsys):
         assert r["simulated"] > 0 and r["predicted"] > 0
     assert main(["predict", path, "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["convention"] == "paper"
+
+
+@pytest.mark.parametrize("name", OTHER_VEHICLES)
+def test_other_vehicle_scenarios_predict_and_refuse_the_time_domain(name, capsys):
+    path = str(SCENARIOS / name)
+    assert main(["predict", path, "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["vehicle"] == load_scenario(path).vehicle_name and d["convention"] == "paper"
+    assert all(v["rms"] > 0 for v in d["outputs"].values())
+    # refused in one line, exit 2, before anything is written
+    assert main(["simulate", path, *SHORT, "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "runs the paper's bogie (y32-bogie) only" in err and len(err.strip().splitlines()) == 1
 
 
 def test_high_irregularity_scales_the_response(capsys):

@@ -23,6 +23,7 @@ COMMANDS = {
     "critical-speed": "stability",
     "modes": "stability",
     "parameters": "parameters",
+    "vehicles": "vehicles",
     "predict": "predict",
     "track": "track",
     "simulate": "simulate",
@@ -52,7 +53,8 @@ class _Parser(argparse.ArgumentParser):
 EXAMPLES = {
     "critical-speed": "bogie critical-speed --set k_x=20e6",
     "modes": "bogie modes --speed 200 --shapes",
-    "parameters": "bogie parameters y32-high-irregularity --set k_x=20e6",
+    "parameters": "bogie parameters y32-high-irregularity --set k_x=20e6   (or: --set vehicle.model=coach-y32)",
+    "vehicles": "bogie vehicles; bogie vehicles coach-y32 --json",
     "predict": "bogie predict --speed 200 --json",
     "track": "bogie track --level high --length 2000 --dx 0.05 --seed 3 --out track.csv --plot track.png",
     "simulate": "bogie simulate --speed 200 --realisations 50 --duration 60 --out run.h5",

@@ -6,7 +6,8 @@ from simulator.cli.common import emit
 
 
 def register(sub, name):
-    p = sub.add_parser(name, help="the vehicle parameters in use: symbol, value, unit, meaning, source")
+    p = sub.add_parser(name, help="the parameters of the vehicle in use (vehicle.model): symbol, value, unit, meaning, "
+                                  "source")
     p.add_argument("scenario", nargs="?", default=None, metavar="SCENARIO",
                    help="scenario TOML file or shipped name (default: the built-in Y32 at 200 km/h)")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
@@ -17,26 +18,28 @@ def register(sub, name):
 
 
 def run(args) -> int:
-    from simulator.model.parameters import PARAMETER_INFO, BogieParameters
+    from simulator.model.vehicles import VEHICLES
     from simulator.scenario import apply_overrides, canonical_key, load_scenario, parse_override
 
     base = load_scenario(args.scenario)
     s = apply_overrides(base, args.overrides)
     overridden = {canonical_key(parse_override(o)[0]) for o in args.overrides}
-    y32 = BogieParameters()
+    vt = VEHICLES[s.vehicle_name]
+    values = s.vehicle_parameters
     rows = {}
-    for name, (unit, doc, _) in PARAMETER_INFO.items():
-        value = getattr(s.vehicle, name)
+    for name, (unit, doc, _, default) in vt.parameters.items():
+        value = values[name]
         if f"vehicle.{name}" in overridden:
             source = "--set"
-        elif value == getattr(y32, name):
-            source = "Y32 (the paper, section 3)"
+        elif value == default:  # the bogies' values are the paper's; the coach's own are example values
+            source = "Y32 (the paper, section 3)" if name in VEHICLES["y32-bogie"].parameters \
+                else "example value (issue 24)"
         else:
             source = base.source
         rows[name] = {"value": value, "unit": unit, "description": doc, "source": source}
     w = max(len(str(r["source"])) for r in rows.values())
-    lines = [f"vehicle parameters ({s.source}; SI units; symbols of the paper, docs/model.md)",
+    lines = [f"vehicle {s.vehicle_name} parameters ({s.source}; SI units; symbols of the paper, docs/model.md)",
              f"{'symbol':>8} {'value':>12} {'unit':>7}  {'source':<{w}}  meaning"]
     lines += [f"{n:>8} {r['value']:12.6g} {r['unit']:>7}  {r['source']:<{w}}  {r['description']}" for n, r in rows.items()]
-    emit(args, {"source": s.source, "parameters": rows}, "\n".join(lines))
+    emit(args, {"source": s.source, "vehicle": s.vehicle_name, "parameters": rows}, "\n".join(lines))
     return 0

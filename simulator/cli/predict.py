@@ -38,6 +38,8 @@ def run(args) -> int:
     s = scenario_from_args(args)
     if args.outputs is not None:
         s = s.with_overrides({"simulation.outputs": args.outputs})
+    if s.vehicle_name != "y32-bogie":
+        return _run_vehicle(args, s)
     outputs = resolve_outputs(s["simulation.outputs"])
     if args.out:
         if args.points < 2:
@@ -96,6 +98,87 @@ def run(args) -> int:
                 units[key] = (f"({o.unit})^2/Hz" if "/" in o.unit else f"{o.unit}^2/Hz") if o.unit != "1" else "1/Hz"
         meta = {"convention": psd.convention, "psd_definition": "one-sided per Hz",
                 "speed_m_s": V, "psd": psd.name, "level": psd.level}
+        if out.suffix.lower() == ".csv":
+            from simulator.io.tabular import write_csv
+
+            write_csv(out, columns, meta, force=args.force)
+        else:
+            from simulator.io.curves import write_curves
+
+            write_curves(out, columns, meta, units=units, force=args.force)
+        payload["out"] = str(out)
+        table += f"\nwrote {len(columns) - 1} curves x {args.points} frequencies to {out}"
+    emit(args, payload, table)
+    return 0
+
+
+def _check_out(args) -> None:
+    from pathlib import Path
+
+    from simulator.errors import InputError
+    from simulator.io.files import check_output_path
+
+    if args.points < 2:
+        raise InputError(f"--points {args.points} must be >= 2")
+    if Path(args.out).suffix.lower() not in (".csv", ".h5", ".hdf5"):
+        raise InputError(f"--out {args.out!r}: expected a .csv or .h5 file name")
+    check_output_path(args.out, force=args.force)
+
+
+def _run_vehicle(args, s) -> int:
+    """``bogie predict`` of any vehicle (``vehicle.model``): the r.m.s. of its outputs (eq. 18 generalised)."""
+    from pathlib import Path
+
+    import numpy as np
+
+    from simulator.errors import InputError
+    from simulator.model.frequency_response import output_psd, output_response, output_rms, peak_frequency
+    from simulator.model.stability import critical_speed
+    from simulator.track.quality import quality_report, report_lines
+
+    model, outputs = s.vehicle_model, s.outputs
+    if args.out:
+        _check_out(args)
+    V, psd = s.speed_m_s, s.psd()
+    band = tuple(s["simulation.band_hz"])
+    vc = critical_speed(model, v_max=900 / 3.6)
+    if vc.found and V >= vc.speed:
+        raise InputError(f"speed {s['speed_km_h']:.6g} km/h is at or above the critical speed "
+                         f"{vc.speed_km_h:.6g} km/h of {s.vehicle_name}: the linear model has no stationary response")
+    out_rms = output_rms(model, V, psd, band, outputs=outputs)
+    f_peak = peak_frequency(model, V, band[1])
+    first = model.points[0].name
+    payload = {
+        "vehicle": s.vehicle_name, "speed_m_s": V, "speed_km_h": s["speed_km_h"], "convention": psd.convention,
+        "psd": psd.name, "level": psd.level, "band_hz": list(out_rms.band_hz),
+        "critical_speed_km_h": vc.speed_km_h if vc.found else None,
+        "rms_acceleration_m_s2": {o.name: float(v) for o, v in zip(outputs, out_rms.rms) if o.unit == "m/s^2"},
+        "peak_frequency_hz": f_peak, "peak_frequency_of": first,
+        "outputs": out_rms.as_dict(), **quality_report(psd),
+    }
+    w = max(len(o.name) for o in outputs)
+    lines = [f"frequency-domain prediction for {s.vehicle_name} at {s['speed_km_h']:.6g} km/h, {psd.name} "
+             f"({psd.level}), convention '{psd.convention}', band {out_rms.band_hz[0]:g}-{out_rms.band_hz[1]:g} Hz",
+             *(f"  {line}" for line in report_lines(psd)),
+             f"  peak of |H| ({first}) {f_peak:.4f} Hz",
+             *(f"  r.m.s. {o.name:>{w}}: {v:.5g} {o.unit}" for o, v in zip(outputs, out_rms.rms))]
+    table = "\n".join(lines)
+    if args.out:
+        out = Path(args.out)
+        f = np.linspace(band[0], band[1], args.points)
+        H = np.abs(output_response(model, V, f, outputs).values)
+        G = output_psd(model, V, psd, f, outputs)
+        columns, units = {"frequency_hz": f}, {"frequency_hz": "Hz"}
+        for j, o in enumerate(outputs):
+            sfx = _suffix(o.unit)
+            key = f"H_{o.name}" + (f"_{sfx}_per_m" if sfx else "_per_m")
+            columns[key], units[key] = H[:, j], (f"{o.unit}/m" if o.unit != "1" else "1/m")
+            key = f"psd_{o.name}" + ("_m2_s4_per_hz" if o.unit == "m/s^2" else
+                                     (f"_{sfx}2_per_hz" if sfx else "_per_hz"))
+            columns[key] = G[:, j]
+            units[key] = (f"({o.unit})^2/Hz" if "/" in o.unit else f"{o.unit}^2/Hz") if o.unit != "1" else "1/Hz"
+        meta = {"convention": psd.convention, "psd_definition": "one-sided per Hz", "speed_m_s": V, "psd": psd.name,
+                "level": psd.level, "vehicle": s.vehicle_name}
         if out.suffix.lower() == ".csv":
             from simulator.io.tabular import write_csv
 

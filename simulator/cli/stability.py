@@ -28,7 +28,7 @@ def run(args) -> int:
     if args.command == "critical-speed":
         if not args.max_speed > 0:
             raise InputError(f"--max-speed {args.max_speed!r} km/h must be > 0")
-        r = critical_speed(s.vehicle, v_max=args.max_speed / 3.6)
+        r = critical_speed(s.vehicle_model, v_max=args.max_speed / 3.6)
         payload = {
             "critical_speed_m_s": r.speed if r.found else None,
             "critical_speed_km_h": r.speed_km_h if r.found else None,
@@ -37,17 +37,17 @@ def run(args) -> int:
             "search_range_km_h": [r.search_range[0] * 3.6, r.search_range[1] * 3.6],
             "message": r.message,
         }
+        payload["vehicle"] = s.vehicle_name
         if r.found:
-            table = (f"critical speed   {r.speed_km_h:10.4f} km/h  ({r.speed:.4f} m/s)\n"
+            table = ("" if s.vehicle_name == "y32-bogie" else f"vehicle {s.vehicle_name}\n") + \
+                    (f"critical speed   {r.speed_km_h:10.4f} km/h  ({r.speed:.4f} m/s)\n"
                      f"hunting frequency {r.hunting_frequency_hz:9.4f} Hz")
         else:
             table = f"no critical speed found: {r.message}"
         emit(args, payload, table)
         return 0
-    m = modes(s.vehicle, s.speed_m_s)
+    m = modes(s.vehicle_model, s.speed_m_s)
     import numpy as np
-
-    from simulator.model.matrices import COORDINATES
 
     rows = [
         {"frequency_hz": float(f), "natural_frequency_hz": float(fn), "damping_ratio": float(z),
@@ -58,18 +58,24 @@ def run(args) -> int:
     if args.shapes:
         for r, shape in zip(rows, m.shapes):
             r["shape"] = {c: {"amplitude": float(abs(v)), "phase_deg": float(np.degrees(np.angle(v)))}
-                          for c, v in zip(COORDINATES, shape)}
-    lines = [f"modes at {s['speed_km_h']:.6g} km/h ({m.speed:.4f} m/s), stable: {m.stable}",
-             f"{'freq [Hz]':>10} {'zeta [-]':>10} {'Re [1/s]':>11} {'dominant':>9}  mode"]
+                          for c, v in zip(m.coordinates, shape)}
+    wd = max(9, *(len(d) for d in m.dominant))
+    title = "" if s.vehicle_name == "y32-bogie" else f"{s.vehicle_name}: "
+    lines = [f"{title}modes at {s['speed_km_h']:.6g} km/h ({m.speed:.4f} m/s), stable: {m.stable}",
+             f"{'freq [Hz]':>10} {'zeta [-]':>10} {'Re [1/s]':>11} {'dominant':>{wd}}  mode"]
     for r in rows:
         lines.append(f"{r['frequency_hz']:10.4f} {r['damping_ratio']:10.4f} {r['eigenvalue_real']:11.4f} "
-                     f"{r['dominant']:>9}  {r['name']}")
+                     f"{r['dominant']:>{wd}}  {r['name']}")
         if args.shapes:
             lines.append("           " + "  ".join(
                 f"{c} {v['amplitude']:.3f}/{v['phase_deg']:+.0f}" for c, v in r["shape"].items()))
-    if args.shapes:
+    if args.shapes and s.vehicle_name == "y32-bogie":
         lines.append("(shape: amplitude/phase in degrees per coordinate; yaw angles times a = "
                      f"{s.vehicle.a:g} m; the largest component is 1/+0)")
-    emit(args, {"speed_m_s": m.speed, "speed_km_h": s["speed_km_h"], "stable": m.stable, "modes": rows},
+    elif args.shapes:
+        lines.append("(shape: amplitude/phase in degrees per coordinate; yaw angles times each body's length scale "
+                     "(frames and wheelsets a, the carbody L), roll angles times 1 m; the largest component is 1/+0)")
+    emit(args, {"vehicle": s.vehicle_name, "speed_m_s": m.speed, "speed_km_h": s["speed_km_h"], "stable": m.stable,
+                "coordinates": list(m.coordinates), "modes": rows},
          "\n".join(lines))
     return 0

@@ -584,12 +584,20 @@ class VehicleModel:
         return vehicle_outputs(self.vehicle)
 
     @property
+    def points(self) -> tuple:
+        """The vehicle's acceleration points (:class:`AccelerationPoint`)."""
+        return self.vehicle.points
+
+    @property
     def default_outputs(self) -> tuple[str, ...]:
         return self.vehicle.default_outputs or tuple(o.name for o in self.outputs[:3])
 
     def resolve_outputs(self, selection=None) -> tuple:
-        from simulator.model.outputs import resolve_outputs
+        """A selection of this vehicle's outputs (names, quantities, "all", or Outputs already resolved)."""
+        from simulator.model.outputs import Output, resolve_outputs
 
+        if isinstance(selection, (tuple, list)) and selection and all(isinstance(o, Output) for o in selection):
+            selection = [o.name for o in selection]
         return resolve_outputs(selection, available=self.outputs, default=self.default_outputs)
 
     def first_order(self, V: float) -> tuple[np.ndarray, np.ndarray]:
