@@ -1,6 +1,6 @@
 """A vehicle described as data: rigid bodies, linear suspension elements and wheelsets.
 
-The description (``docs/model.md``, section 10) is three lists:
+The description (``docs/model.md``, "Vehicles as data") is three lists:
 
 * **bodies**, each with a mass, inertias and the coordinates it has among the lateral
   displacement ``y``, the yaw ``psi`` and the roll ``phi``;
