@@ -242,3 +242,33 @@ def test_scenario_round_trip_of_a_coach():
     # a paper's bogie scenario writes no coach keys
     assert "c_yd" not in load_scenario().to_toml() and 'model = "y32-bogie"' in load_scenario().to_toml()
     assert math.isclose(again.vehicle_model.wheelsets[0].x_m, 8 + 1.28)
+
+
+# ------------------------------------------------------------------ the track grid of many wheelsets
+
+
+@pytest.mark.parametrize("V, dt_max, method", [(55.5, 1.3e-3, "rk4"), (20.0, 5e-4, "exact"), (71.0, 2e-3, "rk4")])
+def test_the_exact_grid_of_many_wheelsets(V, dt_max, method):
+    from simulator.engine.integrators import common_grid_unit, exact_grid, exact_grid_dt
+
+    # Two wheelsets at +-a: exactly today's grid (the same dt' and n_a, bit for bit).
+    dt, offsets = exact_grid([1.28, -1.28], V, dt_max, method)
+    assert (dt, offsets) == (exact_grid_dt(dt_max, 1.28, V, method)[0], (exact_grid_dt(dt_max, 1.28, V, method)[1], 0))
+    # The coach: offsets 0, 2a, 2L, 2L + 2a from the rearmost; 2a = 2.56 = 64 x 0.04 m and 2L = 19 = 475 x 0.04 m
+    # (gcd 1): the unit is 0.04 m (closed form), and every offset lands on the grid to rounding.
+    x = [v.x_m for v in get_vehicle("coach-y32").wheelsets]
+    g, mult = common_grid_unit(x)
+    assert g == pytest.approx(0.04, rel=1e-12) and mult == (539, 475, 64, 0)
+    dt, n = exact_grid(x, V, dt_max, method)
+    s = 2 if method == "rk4" else 1
+    dx = V * dt / s
+    units = n[2] // 64  # samples per 0.04 m
+    assert dt <= dt_max and (units == 1 or s * g / ((units - 1) * V) > dt_max)  # the largest such step
+    np.testing.assert_allclose(np.array(n) * dx, np.array(x) - min(x), rtol=1e-12, atol=1e-12)
+
+
+def test_incommensurate_wheelsets_have_no_exact_grid():
+    from simulator.engine.integrators import common_grid_unit
+
+    with pytest.raises(InputError, match="no common grid"):
+        common_grid_unit([0.0, 1.0, math.pi])

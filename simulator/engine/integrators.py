@@ -107,6 +107,60 @@ def exact_grid_dt(dt_max: float, a: float, V: float, method: str) -> tuple[float
     return dt, n_a
 
 
+def common_grid_unit(offsets_m, *, rtol: float = 1e-9, max_denominator: int = 10_000) -> tuple[float, tuple]:
+    """The largest length g [m] of which every wheelset offset is a whole multiple, and the multiples.
+
+    ``offsets_m`` are the wheelsets' positions along the vehicle [m]; the offsets are measured
+    from the rearmost one. Each offset's ratio to the shortest non-zero one is taken as a fraction
+    p/q with q <= ``max_denominator`` that matches it within ``rtol``; with Q the least common
+    multiple of the q's, g = d_min / Q times the greatest common divisor of the multiples. The
+    coach's 0, 2a, 2L, 2L + 2a (a = 1.28, L = 9.5 m) give g = 0.04 m and (0, 64, 475, 539); two
+    wheelsets give g = 2a and (0, 1).
+
+    Raises
+    ------
+    InputError
+        When no such g exists within ``max_denominator`` (offsets incommensurate to 1e-9): no
+        common grid puts every wheelset's delay exactly on it, with the offending ratio named.
+    """
+    from fractions import Fraction
+
+    x = [float(v) for v in offsets_m]
+    if not x or not all(math.isfinite(v) for v in x):
+        raise InputError(f"wheelset positions {offsets_m!r} m must be finite numbers")
+    d = [v - min(x) for v in x]
+    nonzero = sorted(v for v in d if v > 0.0)
+    if not nonzero:
+        return math.inf, tuple(0 for _ in d)
+    ref = nonzero[0]
+    fractions = []
+    for v in d:
+        f = Fraction(v / ref).limit_denominator(max_denominator)
+        if abs(float(f) - v / ref) > rtol * max(1.0, v / ref):
+            raise InputError(f"wheelset offsets {d!r} m have no common grid: {v:.12g} / {ref:.12g} = {v / ref!r} is no "
+                             f"fraction with a denominator up to {max_denominator} (to {rtol:g}); every wheelset's "
+                             "delay cannot be exact on one time grid")
+        fractions.append(f)
+    Q = math.lcm(*(f.denominator for f in fractions))
+    multiples = [int(f * Q) for f in fractions]
+    g = math.gcd(*multiples)
+    return ref / Q * g, tuple(m // g for m in multiples)
+
+
+def exact_grid(offsets_m, V: float, dt_max: float, method: str) -> tuple[float, tuple]:
+    """:func:`exact_grid_dt` for any number of wheelsets: the largest dt' <= dt_max [s] on whose track
+    grid (dx = V dt' / s) every wheelset's offset from the rearmost is a whole number of samples.
+
+    Returns (dt' [s], the offsets in samples). For two wheelsets at +-a this is
+    :func:`exact_grid_dt` (the same dt' and n_a); the unit of the grid is :func:`common_grid_unit`.
+    """
+    g, multiples = common_grid_unit(offsets_m)
+    if math.isinf(g):
+        raise InputError(f"wheelset positions {offsets_m!r} m are all one: a vehicle needs its wheelsets apart")
+    dt, n = exact_grid_dt(dt_max, g / 2.0, V, method)  # exact_grid_dt puts 2a = g on the grid
+    return dt, tuple(m * n for m in multiples)
+
+
 # ----------------------------------------------------------------------------
 # one-step maps and discrete frequency response
 # ----------------------------------------------------------------------------
