@@ -28,7 +28,6 @@ def run(args) -> int:
     import numpy as np
 
     from simulator.errors import InputError
-    from simulator.io.files import check_output_path
     from simulator.model.frequency_response import (acceleration_psd, frequency_response, output_psd, output_response,
                                                     output_rms, peak_frequency, rms_acceleration)
     from simulator.model.outputs import resolve_outputs
@@ -42,11 +41,7 @@ def run(args) -> int:
         return _run_vehicle(args, s)
     outputs = resolve_outputs(s["simulation.outputs"])
     if args.out:
-        if args.points < 2:
-            raise InputError(f"--points {args.points} must be >= 2")
-        if Path(args.out).suffix.lower() not in (".csv", ".h5", ".hdf5"):
-            raise InputError(f"--out {args.out!r}: expected a .csv or .h5 file name")
-        check_output_path(args.out, force=args.force)
+        _check_out(args)
     p, V, psd = s.vehicle, s.speed_m_s, s.psd()
     band = tuple(s["simulation.band_hz"])
     vc = critical_speed(p)
@@ -98,18 +93,23 @@ def run(args) -> int:
                 units[key] = (f"({o.unit})^2/Hz" if "/" in o.unit else f"{o.unit}^2/Hz") if o.unit != "1" else "1/Hz"
         meta = {"convention": psd.convention, "psd_definition": "one-sided per Hz",
                 "speed_m_s": V, "psd": psd.name, "level": psd.level}
-        if out.suffix.lower() == ".csv":
-            from simulator.io.tabular import write_csv
-
-            write_csv(out, columns, meta, force=args.force)
-        else:
-            from simulator.io.curves import write_curves
-
-            write_curves(out, columns, meta, units=units, force=args.force)
-        payload["out"] = str(out)
-        table += f"\nwrote {len(columns) - 1} curves x {args.points} frequencies to {out}"
+        table += _write(args, out, columns, units, meta, payload)
     emit(args, payload, table)
     return 0
+
+
+def _write(args, out, columns: dict, units: dict, meta: dict, payload: dict) -> str:
+    """The curves to ``--out`` (CSV or HDF5 by its suffix); the line saying what was written."""
+    if out.suffix.lower() == ".csv":
+        from simulator.io.tabular import write_csv
+
+        write_csv(out, columns, meta, force=args.force)
+    else:
+        from simulator.io.curves import write_curves
+
+        write_curves(out, columns, meta, units=units, force=args.force)
+    payload["out"] = str(out)
+    return f"\nwrote {len(columns) - 1} curves x {args.points} frequencies to {out}"
 
 
 def _check_out(args) -> None:
@@ -179,15 +179,6 @@ def _run_vehicle(args, s) -> int:
             units[key] = (f"({o.unit})^2/Hz" if "/" in o.unit else f"{o.unit}^2/Hz") if o.unit != "1" else "1/Hz"
         meta = {"convention": psd.convention, "psd_definition": "one-sided per Hz", "speed_m_s": V, "psd": psd.name,
                 "level": psd.level, "vehicle": s.vehicle_name}
-        if out.suffix.lower() == ".csv":
-            from simulator.io.tabular import write_csv
-
-            write_csv(out, columns, meta, force=args.force)
-        else:
-            from simulator.io.curves import write_curves
-
-            write_curves(out, columns, meta, units=units, force=args.force)
-        payload["out"] = str(out)
-        table += f"\nwrote {len(columns) - 1} curves x {args.points} frequencies to {out}"
+        table += _write(args, out, columns, units, meta, payload)
     emit(args, payload, table)
     return 0
