@@ -52,9 +52,7 @@ def run(args) -> int:
     from simulator.errors import InputError
     from simulator.io.files import check_output_path
 
-    s = resolved_scenario(args)
-    if args.nonlinear:
-        s = s.with_overrides({"contact.creep_law": "vermeulen-johnson", "contact.flange_contact": True})
+    s = resolved_scenario(args)  # with --nonlinear's contact (common.nonlinear_overrides)
     speeds = parse_speeds(args.speeds)
     if not (args.resolution > 0) or args.resolution > 10:
         raise InputError(f"--resolution {args.resolution!r} km/h must be > 0 and at most 10")

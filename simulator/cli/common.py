@@ -89,8 +89,9 @@ def simulation_options(p, *, integrator: str = "--method", outputs: bool = True,
                        help="simulate above the critical speed: each realisation stops when a wheelset "
                             "leaves the flange clearance")
     p.add_argument("--nonlinear", action="store_true",
-                   help="nonlinear wheel-rail contact: contact.creep_law = vermeulen-johnson (saturation at mu Q) "
-                        "and contact.flange_contact = true (other laws and values: --set contact.KEY=VALUE)")
+                   help="nonlinear wheel-rail contact: contact.flange_contact = true, and contact.creep_law = "
+                        "vermeulen-johnson (saturation at mu Q) unless the scenario or --set chose another "
+                        "saturating law (other values: --set contact.KEY=VALUE)")
     p.add_argument("--allow-large", action="store_true",
                    help="run even when the estimate exceeds the limits: 1e12 realisation-steps, the memory "
                         "available, the free disk space (simulation.allow_large)")
@@ -108,9 +109,16 @@ def simulation_overrides(args) -> dict:
             out[key] = value
     if getattr(args, "allow_large", False):
         out["simulation.allow_large"] = True
-    if getattr(args, "nonlinear", False):
+    return out
+
+
+def nonlinear_overrides(s) -> dict:
+    """What ``--nonlinear`` changes in scenario ``s``: the flange contact on, and the
+    Vermeulen-Johnson law where the scenario's creep law is the linear one; a saturating law the
+    scenario (or ``--set``) chose is kept (issue 27, defect 1)."""
+    out = {"contact.flange_contact": True}
+    if s["contact.creep_law"] == "linear":
         out["contact.creep_law"] = "vermeulen-johnson"
-        out["contact.flange_contact"] = True
     return out
 
 
@@ -118,6 +126,8 @@ def resolved_scenario(args):
     """The scenario of the command line with the simulation options applied."""
     s = scenario_from_args(args)
     over = simulation_overrides(args)
+    if getattr(args, "nonlinear", False):
+        over.update(nonlinear_overrides(s))
     if "simulation.dt_s" in over and not over["simulation.dt_s"] > 0:
         raise InputError(f"--dt {over['simulation.dt_s']!r} s must be > 0")
     return s.with_overrides(over) if over else s
