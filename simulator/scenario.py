@@ -205,8 +205,8 @@ class Scenario:
         """
         if self.vehicle_name != DEFAULT_VEHICLE:
             raise InputError(f"{self.source}: vehicle.model = {self.vehicle_name!r}: this command runs the paper's "
-                             f"bogie ({DEFAULT_VEHICLE}) only so far; modes, critical-speed, predict, parameters and "
-                             "vehicles take any vehicle")
+                             f"bogie ({DEFAULT_VEHICLE}) only so far; modes, critical-speed, predict, parameters, "
+                             "vehicles, simulate, validate and export take any vehicle")
         return BogieParameters.from_mapping(
             {k.split(".", 1)[1]: v for k, v in self.values.items() if k in VEHICLE_KEYS[DEFAULT_VEHICLE]})
 

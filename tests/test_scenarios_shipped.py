@@ -73,14 +73,18 @@ def test_single_scenarios_simulate_and_predict(name, capsys):
 
 
 @pytest.mark.parametrize("name", OTHER_VEHICLES)
-def test_other_vehicle_scenarios_predict_and_refuse_the_time_domain(name, capsys):
+def test_other_vehicle_scenarios_predict_simulate_and_refuse_the_rest(name, capsys):
     path = str(SCENARIOS / name)
     assert main(["predict", path, "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
     assert d["vehicle"] == load_scenario(path).vehicle_name and d["convention"] == "paper"
     assert all(v["rms"] > 0 for v in d["outputs"].values())
-    # refused in one line, exit 2, before anything is written
-    assert main(["simulate", path, *SHORT, "--quiet"]) == 2
+    code = main(["simulate", path, *SHORT, "--set", "simulation.realisations=2", "--json", "--quiet"])
+    d = json.loads(capsys.readouterr().out)
+    assert code == 0 and d["vehicle"] == load_scenario(path).vehicle_name
+    assert all(r["simulated"] > 0 and r["predicted"] > 0 for r in d["rms_acceleration_m_s2"].values())
+    # the commands that run the paper's bogie only: refused in one line, exit 2, before anything is written
+    assert main(["assess", path, "--speeds", "100:110:10", "--quiet"]) == 2
     err = capsys.readouterr().err
     assert "runs the paper's bogie (y32-bogie) only" in err and len(err.strip().splitlines()) == 1
 

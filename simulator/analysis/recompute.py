@@ -30,7 +30,7 @@ BLOCK_ROWS, CHUNK_STEPS = 64, 16384
 
 def has_histories(run, plan) -> bool:
     """Whether the file stores every output's and both inputs' histories (all the statistics need)."""
-    names = list(plan.output_names) + ["eta_front", "eta_rear"]
+    names = list(plan.output_names) + list(getattr(plan, "input_names", ("eta_front", "eta_rear")))
     try:
         return all(run.resolve_channel(n) in run.channels for n in names)
     except InputError:
@@ -68,10 +68,10 @@ def statistics_from_histories(run, plan, stored: dict | None = None) -> dict:
         for k0 in range(0, n_t, CHUNK_STEPS):
             k1 = min(n_t, k0 + CHUNK_STEPS)
             y = np.stack([run.read(n, slice(r0, r1), slice(k0, k1)) for n in names], axis=1).astype(float)
-            front = run.read("eta_front", slice(r0, r1), slice(k0, k1)).astype(float)
-            rear = run.read("eta_rear", slice(r0, r1), slice(k0, k1)).astype(float)
+            inputs = {n: run.read(n, slice(r0, r1), slice(k0, k1)).astype(float) for n in acc.inputs}
             sumsq += np.einsum("rck,rck->rc", y, y)
-            acc.accept(Chunk(range(r0, r1), k0, outputs=y, eta_front=front, eta_rear=rear))
+            acc.accept(Chunk(range(r0, r1), k0, outputs=y, eta_front=inputs.get("eta_front"),
+                             eta_rear=inputs.get("eta_rear"), inputs=inputs))
         acc.end_block(Block(range(r0, r1), sumsq / n_t))
         if plan.track.band_limited:
             ms[r0:r1] = sumsq / n_t

@@ -178,8 +178,13 @@ class ValidationReport:
         }
 
 
+def _inputs(plan) -> tuple:
+    return tuple(getattr(plan, "input_names", ("eta_front", "eta_rear")))
+
+
 def reference_psd(plan: RunPlan, freqs: np.ndarray, nperseg: int, f_band=None, decimation: int = 1) -> np.ndarray:
-    """Expected Welch PSD (n_y + 2, n_f) of the run's outputs, then eta_front, eta_rear.
+    """Expected Welch PSD (n_y + n_in, n_f) of the run's outputs, then its inputs (eta_front, eta_rear, or a
+    vehicle's ``eta_<wheelset>``: each the track's own PSD).
 
     The discrete scheme's acceleration response times the track's one-sided
     PSD per Hz in the run's convention, restricted to the band the track
@@ -214,11 +219,12 @@ def reference_psd(plan: RunPlan, freqs: np.ndarray, nperseg: int, f_band=None, d
         return np.where((f >= f_lo) & (f <= f_hi), plan.psd.one_sided_per_hz(f, plan.speed), 0.0)
 
     def acc(f):
-        Hd = discrete_response(ss, plan.dt, plan.method, f, plan.params.a)
+        Hd = discrete_response(ss, plan.dt, plan.method, f, plan.input_geometry if hasattr(plan, 'input_geometry')
+                               else plan.params.a)
         return track(f)[:, None] * np.abs(Hd) ** 2
 
     acc_d, track_d = decimated_reference(acc, fs, q, gain), decimated_reference(track, fs, q, gain)
-    out = np.full((n_y + 2, freqs.size), np.nan)
+    out = np.full((n_y + len(_inputs(plan)), freqs.size), np.nan)
     sel = np.ones(freqs.size, bool) if f_band is None else (freqs >= f_band[0]) & (freqs <= f_band[1])
     idx = np.nonzero(sel)[0]
     for part in np.array_split(idx, max(1, idx.size // 64)):  # bounded memory
@@ -240,8 +246,8 @@ def validate(plan: RunPlan, mean_square: np.ndarray, freqs: np.ndarray, welch_me
         Per-realisation band mean squares of the plan's outputs [unit^2].
     freqs : ndarray (n_f,)
         Welch bin frequencies [Hz].
-    welch_mean : ndarray (n_y + 2, n_f)
-        Ensemble-mean one-sided PSDs per Hz of the outputs, then eta_front, eta_rear.
+    welch_mean : ndarray (n_y + n_in, n_f)
+        Ensemble-mean one-sided PSDs per Hz of the outputs, then the inputs (``plan.input_names``).
     nperseg, segments : int
         Welch segment length and segments per realisation.
     predicted : ndarray (n_y,), optional
@@ -254,12 +260,12 @@ def validate(plan: RunPlan, mean_square: np.ndarray, freqs: np.ndarray, welch_me
 
     ms = np.asarray(mean_square, dtype=float)
     N = ms.shape[0]
-    n_y = len(plan.outputs)
-    if ms.ndim != 2 or ms.shape[1] != n_y or np.shape(welch_mean)[0] != n_y + 2:
+    n_y, n_in = len(plan.outputs), len(_inputs(plan))
+    if ms.ndim != 2 or ms.shape[1] != n_y or np.shape(welch_mean)[0] != n_y + n_in:
         from simulator.errors import InputError
 
         raise InputError(f"validation of {n_y} outputs needs mean squares (N, {n_y}) and Welch PSDs "
-                         f"({n_y + 2}, n_f); got {ms.shape} and {np.shape(welch_mean)}")
+                         f"({n_y + n_in}, n_f); got {ms.shape} and {np.shape(welch_mean)}")
     if predicted is None:
         predicted = predicted_rms(plan)
     expected = np.sqrt(expected_mean_square(plan))
@@ -280,7 +286,7 @@ def validate(plan: RunPlan, mean_square: np.ndarray, freqs: np.ndarray, welch_me
             # an error of (q + 1) SE is detected with probability ~84 %
             detectable_rms_error=float((q + 1) * se[i] / expected[i])))
     inputs = tuple((name, compare_psd(freqs, welch_mean[n_y + j], ref[n_y + j], nu, (lo, hi)))
-                   for j, name in enumerate(("eta_front", "eta_rear")))
+                   for j, name in enumerate(_inputs(plan)))
     return ValidationReport(tuple(channels), inputs, N, plan.psd.convention, plan.effective_band_hz,
                             (lo, hi), nperseg, segments, nu, freqs, welch_mean, ref,
                             plan.track.amplitudes if plan.track.spectral is not None else None)

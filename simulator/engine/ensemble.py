@@ -76,14 +76,22 @@ class KernelView:
     n_a: int
     n_r: int
     states: np.ndarray | None = None
+    #: A vehicle's inputs (``eta_<wheelset>``) and their row offsets; empty: the paper's front (n_a) and rear (0).
+    inputs: tuple = ()
+    offsets: tuple = ()
 
     @property
     def n_k(self) -> int:
         return (self.rows.shape[0] - 1 - self.n_a) // self.s
 
     def eta(self, wheelset: str) -> np.ndarray:
-        """(n_k, n_r) the alignment a wheelset saw (a strided view)."""
-        start = self.n_a if wheelset == "front" else 0
+        """(n_k, n_r) the alignment a wheelset saw (a strided view): ``front``/``rear`` (``eta_front``, ...)
+        or a vehicle's input name."""
+        name = wheelset if wheelset.startswith("eta_") else "eta_" + wheelset
+        if self.inputs:
+            start = self.offsets[self.inputs.index(name)]
+        else:
+            start = self.n_a if name == "eta_front" else 0
         return self.rows[start:start + self.s * self.n_k:self.s, :self.n_r]
 
 
@@ -109,9 +117,10 @@ class Chunk:
     """
 
     def __init__(self, realisations, step0, outputs=None, eta_front=None, eta_rear=None, states=None, *,
-                 kernel: KernelView | None = None):
+                 kernel: KernelView | None = None, inputs: dict | None = None):
         self.realisations, self.step0, self.kernel = realisations, step0, kernel
         self._outputs, self._eta_front, self._eta_rear, self._states = outputs, eta_front, eta_rear, states
+        self._inputs = dict(inputs or {})  # a vehicle's inputs by name (n_r, n_k)
 
     @property
     def outputs(self):
@@ -131,6 +140,17 @@ class Chunk:
         if self._eta_rear is None and self.kernel is not None and self.kernel.y is not None:
             self._eta_rear = np.ascontiguousarray(self.kernel.eta("rear").T)
         return self._eta_rear
+
+    def input(self, name: str) -> np.ndarray:
+        """(n_r, n_k) the alignment under the wheelset of input ``name`` (``eta_front``, ``eta_3``) [m]."""
+        if name == "eta_front":
+            return self.eta_front
+        if name == "eta_rear":
+            return self.eta_rear
+        cache = self._inputs
+        if name not in cache and self.kernel is not None and self.kernel.y is not None:
+            cache[name] = np.ascontiguousarray(self.kernel.eta(name).T)
+        return cache.get(name)
 
     @property
     def states(self):
@@ -275,6 +295,8 @@ class EnsembleResult:
                 for i, o in enumerate(p.outputs)}
         acc = {pt: stats[f"frame_acceleration_{pt}"]["rms"] for pt in CHANNELS
                if f"frame_acceleration_{pt}" in stats}
+        if getattr(p, "vehicle_model", None) is not None:  # a vehicle's accelerations by their names
+            acc = {o.name: stats[o.name]["rms"] for o in p.outputs if o.unit == "m/s^2"}
         return {
             "speed_m_s": p.speed, "speed_km_h": p.speed * 3.6, "dt_s": p.dt, "method": p.method,
             "convention": p.psd.convention, "psd": p.psd.name, "level": p.psd.level,
@@ -292,6 +314,8 @@ class EnsembleResult:
             "max_creepage": _finite_or_none(self.max_creepage),
             **({} if self.growth_stop_time is None else
                {"stop_time_s": [_finite_or_none(float(v)) for v in self.growth_stop_time]}),
+            **({} if getattr(p, "vehicle_model", None) is None else {"vehicle": p.vehicle_model.vehicle.name,
+                                                   "inputs": list(p.input_names)}),
             "notes": list(p.notes), "warnings": list(self.warnings),
             **({} if p.linear else {"model": "nonlinear contact", "contact": dataclasses.asdict(p.contact),
                                     **self.summaries}),
@@ -320,6 +344,11 @@ def ensemble_statistics(mean_square: np.ndarray) -> tuple[np.ndarray, np.ndarray
 
 
 # --------------------------------------------------------------------------- expectation
+
+
+def _geometry(plan):
+    """The inputs' geometry (``plan.input_geometry``; the half wheelbase of a plan-like object naming none)."""
+    return plan.input_geometry if hasattr(plan, "input_geometry") else plan.params.a
 
 
 def predicted_rms(plan: RunPlan) -> np.ndarray:
@@ -351,7 +380,7 @@ def expected_mean_square(plan: RunPlan) -> np.ndarray:
         interp = plan.track.interpolator
         if interp is None:
             f = plan.speed * W / (2 * math.pi)
-            Hd = discrete_response(ss, plan.dt, plan.method, f, plan.params.a)
+            Hd = discrete_response(ss, plan.dt, plan.method, f, _geometry(plan))
             return power @ np.abs(Hd) ** 2
         # Interpolated track: each harmonic nu_k arrives as nu_k + j / dx_c with amplitude
         # G(nu_k dx_c + j) (simulator.track.interpolation): the track itself (j = 0) and its images.
@@ -363,7 +392,7 @@ def expected_mean_square(plan: RunPlan) -> np.ndarray:
         for j in range(-IMAGES, IMAGES + 1):
             g = interp.gain(phi + j)
             f = plan.speed * np.abs(phi + j) / dx_c
-            Hd = discrete_response(ss, plan.dt, plan.method, f, plan.params.a)
+            Hd = discrete_response(ss, plan.dt, plan.method, f, _geometry(plan))
             total += (power * g**2) @ np.abs(Hd) ** 2
         return total
     # Welch band integral of the discrete-scheme PSD through the decimating FIR, window-smoothed.
@@ -380,7 +409,7 @@ def expected_mean_square(plan: RunPlan) -> np.ndarray:
     fir = StreamingFIRDecimator(q)
 
     def reference(f):
-        Hd = discrete_response(ss, plan.dt, plan.method, f, plan.params.a)
+        Hd = discrete_response(ss, plan.dt, plan.method, f, _geometry(plan))
         return psd.one_sided_per_hz(f, plan.speed)[:, None] * np.abs(Hd) ** 2
 
     ref = decimated_reference(reference, fs, q, lambda f: fir.power_gain(f, fs))
@@ -448,13 +477,18 @@ def _steady_state_basis(plan: RunPlan) -> np.ndarray:
         ss = plan.state_space
         W = spec.wavenumbers
         w = plan.speed * W
-        u = np.stack([np.exp(1j * W * 2 * plan.params.a), np.ones_like(W)], axis=-1)
+        if getattr(plan, "vehicle_model", None) is None:
+            u = np.stack([np.exp(1j * W * 2 * plan.params.a), np.ones_like(W)], axis=-1)
+        else:  # wheelset k at profile position x_k - x_min (row input_rows[k] at t = 0)
+            x = plan.vehicle_model.input_offsets_m
+            u = np.exp(1j * W[:, None] * (x - x.min()))
         rhs = (u @ ss.B.T)[..., None]
-        basis = np.empty((12, W.size), dtype=complex)
+        n = ss.A.shape[0]
+        basis = np.empty((n, W.size), dtype=complex)
         for k0 in range(0, W.size, 4096):  # bounded memory; each frequency is its own solve
             sl = slice(k0, k0 + 4096)
-            Z = 1j * w[sl, None, None] * np.eye(12) - ss.A
-            basis[:, sl] = np.linalg.solve(Z, rhs[sl])[..., 0].T  # (12, K)
+            Z = 1j * w[sl, None, None] * np.eye(n) - ss.A
+            basis[:, sl] = np.linalg.solve(Z, rhs[sl])[..., 0].T  # (n, K)
         _BASIS_CACHE.clear()
         _BASIS_CACHE[key] = basis
     return basis
@@ -468,7 +502,7 @@ def _block_tracks(plan: RunPlan, seeds, lanes: int):
     lanes beyond len(seeds) are padding (zero track, zero state)."""
     from simulator.engine.track_source import block_source
 
-    x0 = np.zeros((12, lanes))
+    x0 = np.zeros((getattr(plan, "n_states", 12), lanes))
     on_components = None
     if plan.track.spectral is not None and plan.starts_in_steady_state:
         gain = _interpolation_gain(plan)
@@ -516,7 +550,8 @@ def validity_warnings(plan: RunPlan, max_y: float, max_creep: float,
         warnings.append(f"largest wheelset lateral displacement relative to the track {max_y * 1e3:.3g} mm "
                         f"exceeds the flange clearance {flange_clearance * 1e3:.3g} mm: flange contact, "
                         "the linear model is stretched")
-    limit = friction / plan.params.kappa
+    model = getattr(plan, "vehicle_model", None)
+    limit = friction / (plan.params.kappa if model is None else max(w.kappa for w in model.vehicle.wheelsets))
     if math.isfinite(limit) and max_creep > limit:
         warnings.append(f"largest lateral creepage {max_creep:.3g} exceeds the adhesion limit mu/kappa = "
                         f"{limit:.3g} (mu = {friction:g}): creep forces would saturate")
@@ -642,7 +677,7 @@ def run_ensemble(
         stop_step = np.full(n_r, -1)  # growth: the recorded step at which each realisation left the bound
         t_engine += time.perf_counter() - tb
         out_buf = np.empty((chunk_steps, n_y, lanes)) if want_hist else None
-        st_buf = np.empty((chunk_steps, 12, lanes)) if keep_states else None
+        st_buf = np.empty((chunk_steps, getattr(plan, "n_states", 12), lanes)) if keep_states else None
         for j in range(0, plan.n_record, chunk_steps):
             m = min(chunk_steps, plan.n_record - j)
             k = plan.n_warm + j
@@ -688,7 +723,8 @@ def run_ensemble(
                 # the kernels' buffers, handed over as they are: each consumer takes the layout it needs
                 chunk = Chunk(range(r0, r1), j, kernel=KernelView(
                     y_out if want_hist else None, rows[:s * m + 1 + n_a], s, n_a, n_r,
-                    st if want_states_consumer else None))
+                    st if want_states_consumer else None,
+                    *((plan.input_names, plan.input_offsets) if getattr(plan, "input_rows", ()) else ())))
                 for c in engine_consumers:
                     c.accept(chunk)
             t_consume += time.perf_counter() - tc

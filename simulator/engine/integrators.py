@@ -144,7 +144,9 @@ def common_grid_unit(offsets_m, *, rtol: float = 1e-9, max_denominator: int = 10
     Q = math.lcm(*(f.denominator for f in fractions))
     multiples = [int(f * Q) for f in fractions]
     g = math.gcd(*multiples)
-    return ref / Q * g, tuple(m // g for m in multiples)
+    multiples = [m // g for m in multiples]
+    # the unit from the longest offset (the one differences of positions round least, relatively)
+    return max(d) / max(multiples), tuple(multiples)
 
 
 def exact_grid(offsets_m, V: float, dt_max: float, method: str) -> tuple[float, tuple]:
@@ -198,6 +200,16 @@ def _resolvent_apply(M: np.ndarray, z: np.ndarray, rhs: np.ndarray) -> np.ndarra
     return np.linalg.solve(Z, rhs[..., None])[..., 0]
 
 
+def _phasor(w, a, V):
+    """The inputs' phasor: the paper's bogie's two wheelsets at +-a (``a`` a float), or a vehicle's
+    wheelsets at their positions (``a`` a sequence x_k [m]): exp(i w x_k / V)."""
+    from simulator.model.frequency_response import input_phasor
+
+    if np.ndim(a) == 0:
+        return input_phasor(w, a, V)
+    return np.exp(1j * np.asarray(w, dtype=float)[..., None] * np.asarray(a, dtype=float) / V)
+
+
 def continuous_response(ss, f, a: float) -> np.ndarray:
     """Continuous response of the state space's outputs per unit alignment amplitude, shape (n_f, n_y).
 
@@ -205,11 +217,9 @@ def continuous_response(ss, f, a: float) -> np.ndarray:
     for the frame accelerations equal to -w^2 times
     ``frequency_response(p, V, f).points`` [1/s^2].
     """
-    from simulator.model.frequency_response import input_phasor
-
     f = np.atleast_1d(np.asarray(f, dtype=float))
     w = 2.0 * math.pi * f
-    U = input_phasor(w, a, ss.speed)
+    U = _phasor(w, a, ss.speed)
     X = _resolvent_apply(np.asarray(ss.A, float), 1j * w, U @ ss.B.T)
     return X @ ss.C.T + U @ ss.D.T
 
@@ -243,12 +253,10 @@ def discrete_response(ss, dt: float, method: str, f, a: float) -> np.ndarray:
     ndarray of complex, shape (n_f, n_y)
         The outputs of ``ss`` (``ss.outputs``).
     """
-    from simulator.model.frequency_response import input_phasor
-
     Phi, G = _step_maps(ss, float(dt), method)
     f = np.atleast_1d(np.asarray(f, dtype=float))
     w = 2.0 * math.pi * f
-    U = input_phasor(w, a, ss.speed)  # (n_f, 2)
+    U = _phasor(w, a, ss.speed)  # (n_f, n_inputs)
     n = Phi.shape[0]
     rhs = np.zeros((f.size, n), dtype=complex)
     for c, Gm in zip(get_method(method).nodes, G):
@@ -342,14 +350,12 @@ def _modal_error(ss, method: str, f, a: float, H2: np.ndarray):
     """
     if method not in ("exact", "rk4"):
         return None
-    from simulator.model.frequency_response import input_phasor
-
     basis = _eigenbasis(np.asarray(ss.A, float))
     if basis is None or np.any(basis[0] == 0):
         return None
     lam, V, Vinv = basis
     w = 2.0 * math.pi * np.asarray(f, dtype=float)
-    U = input_phasor(w, a, ss.speed)
+    U = _phasor(w, a, ss.speed)
     UB = U @ (Vinv @ ss.B).T  # (n_f, n) modal input
     CV = ss.C @ V
     DU = U @ ss.D.T
@@ -550,13 +556,15 @@ def advance(disc: Discretisation, eta, n_a: int, x, n_steps: int, *, out=None, s
 
 
 def run_lanes(call, s: int, n_y: int, label: str, eta, n_a: int, x, n_steps: int, *, out=None, states=None,
-              sumsq=None, vmax=None, threads: Optional[int] = None) -> ChunkResult:
+              sumsq=None, vmax=None, threads: Optional[int] = None, n_states: int = 12) -> ChunkResult:
     """Validate, pad to whole lane blocks and run ``call`` (a kernel over lanes): what every model's advance shares.
 
     ``call(x, eta, n_a, n_steps, out, states, sumsq, vmax, want_out, want_states, want_vmax)``
     receives C-contiguous float64 arrays whose lane axis is a multiple of the
     kernels' ``LANES``; ``s`` is the track samples per step and ``n_y`` the
-    number of outputs. The other arguments are those of :func:`advance`.
+    number of outputs, ``n_states`` the number of states (12 for the paper's bogie; a vehicle's
+    :attr:`~simulator.model.vehicle.VehicleModel.n_states`). The other arguments are those of
+    :func:`advance`.
     """
     eta = np.asarray(eta)
     if eta.ndim != 2 or eta.dtype != np.float64:
@@ -570,8 +578,8 @@ def run_lanes(call, s: int, n_y: int, label: str, eta, n_a: int, x, n_steps: int
     need = s * n_steps + 1 + n_a
     if n_steps > 0 and n_x < need:
         raise InputError(f"eta has {n_x} rows; {n_steps} {label} steps with n_a = {n_a} need {need}")
-    if not isinstance(x, np.ndarray) or x.shape != (12, L) or x.dtype != np.float64 or not x.flags.writeable:
-        raise InputError(f"x must be a writeable float64 array of shape (12, {L})")
+    if not isinstance(x, np.ndarray) or x.shape != (n_states, L) or x.dtype != np.float64 or not x.flags.writeable:
+        raise InputError(f"x must be a writeable float64 array of shape ({n_states}, {L})")
     if sumsq is None:
         sumsq = np.zeros((n_y, L))
     elif not isinstance(sumsq, np.ndarray) or sumsq.shape != (n_y, L) or sumsq.dtype != np.float64:
@@ -579,7 +587,7 @@ def run_lanes(call, s: int, n_y: int, label: str, eta, n_a: int, x, n_steps: int
     if vmax is not None and (not isinstance(vmax, np.ndarray) or vmax.shape != (2, L) or vmax.dtype != np.float64):
         raise InputError(f"vmax must be a float64 array of shape (2, {L})")
     out = _out_array(out, (n_steps, n_y, L), "out")
-    states = _out_array(states, (n_steps, 12, L), "states")
+    states = _out_array(states, (n_steps, n_states, L), "states")
     if n_steps == 0 or L == 0:
         return ChunkResult(x, sumsq, out, states)
 
@@ -601,10 +609,10 @@ def run_lanes(call, s: int, n_y: int, label: str, eta, n_a: int, x, n_steps: int
     # (a read-only eta would be a different numba type, i.e. another compilation: copy it)
     direct = not pad and eta.flags.c_contiguous and eta.flags.writeable
     eta_k = eta if direct else work(eta[:need], (need, Lp))
-    x_k = work(x, (12, Lp))
+    x_k = work(x, (n_states, Lp))
     sq_k = work(sumsq, (n_y, Lp))
     out_k = work(out, (n_steps if out is not None else 0, n_y, Lp))
-    st_k = work(states, (n_steps if states is not None else 0, 12, Lp))
+    st_k = work(states, (n_steps if states is not None else 0, n_states, Lp))
     vm_k = work(vmax, (2, Lp)) if vmax is not None else np.zeros((2, 0))
 
     if threads is not None and (isinstance(threads, bool) or int(threads) != threads

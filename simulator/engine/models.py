@@ -76,8 +76,78 @@ class LinearModel:
                        threads=threads)
 
 
+@dataclasses.dataclass(frozen=True)
+class VehicleLinearModel:
+    """Any vehicle's linear model (:mod:`simulator.model.vehicle`), discretised by its method's one-step
+    map and run by the dense kernel of :mod:`simulator.engine._generic_kernels` (the paper's bogie
+    runs :class:`LinearModel`'s generated kernels).
+
+    Attributes
+    ----------
+    method : str
+    dt : float
+        [s]
+    speed : float
+        [m/s]
+    outputs : tuple of Output
+    samples_per_step : int
+    operands : dict
+        ``phi`` (n, n), ``g`` (M, n, K), ``c`` (n_y, n), ``d`` (n_y, K), ``offs`` (K,) the inputs'
+        row offsets, ``wy``, ``wpsi`` (K,) each wheelset's lateral and yaw state, ``n_q``.
+    """
+
+    method: str
+    dt: float
+    speed: float
+    outputs: tuple
+    samples_per_step: int
+    operands: dict
+
+    @property
+    def description(self) -> str:
+        return f"linear, {self.method} (dense one-step map of any vehicle)"
+
+    @classmethod
+    def from_plan(cls, plan) -> "VehicleLinearModel":
+        from simulator.engine.integrators import check_dt
+        from simulator.engine.methods import get_method
+        from simulator.model.vehicle import coordinate_index
+
+        ss = plan.state_space
+        m = get_method(plan.method)
+        check_dt(plan.dt, ss, m.name)
+        Phi, G = m.step_maps(ss.A, ss.B, plan.dt)
+        model = plan.vehicle_model
+        index = coordinate_index(model.vehicle)
+        wheelsets = model.vehicle.wheelsets
+        ops = {"phi": np.ascontiguousarray(Phi), "g": np.ascontiguousarray(np.stack(G)),
+               "c": np.ascontiguousarray(ss.C), "d": np.ascontiguousarray(ss.D),
+               "offs": np.array(plan.input_rows, dtype=np.int64),
+               "wy": np.array([index[(w.body, "y")] for w in wheelsets], dtype=np.int64),
+               "wpsi": np.array([index[(w.body, "psi")] for w in wheelsets], dtype=np.int64), "n_q": model.n_q}
+        return cls(m.name, float(plan.dt), float(plan.speed), tuple(plan.outputs), m.samples_per_step, ops)
+
+    def advance(self, eta, n_a, x, n_steps, *, out=None, states=None, sumsq=None, vmax=None, threads=None):
+        from simulator.engine import _generic_kernels
+        from simulator.engine.integrators import run_lanes
+
+        o = self.operands
+        s = self.samples_per_step
+
+        def call(x_k, eta_k, n_a, n_steps, out_k, st_k, sq_k, vm_k, want_out, want_states, want_vmax):
+            _generic_kernels.linear_map_chunk(x_k, eta_k, o["offs"], s, n_steps, o["phi"], o["g"], o["c"], o["d"],
+                                              out_k, st_k, sq_k, vm_k, want_out, want_states, want_vmax, o["wy"],
+                                              o["wpsi"], o["n_q"], 1.0 / self.speed)
+
+        return run_lanes(call, s, len(self.outputs), self.method, eta, n_a, x, n_steps, out=out, states=states,
+                         sumsq=sumsq, vmax=vmax, threads=threads, n_states=o["phi"].shape[0])
+
+
 def build_model(plan) -> Model:
-    """The :class:`Model` of a :class:`~simulator.engine.plan.RunPlan`: linear unless its contact is not."""
+    """The :class:`Model` of a :class:`~simulator.engine.plan.RunPlan`: linear unless its contact is not;
+    any vehicle but the paper's bogie runs :class:`VehicleLinearModel`."""
+    if getattr(plan, "vehicle_model", None) is not None:
+        return VehicleLinearModel.from_plan(plan)
     contact = getattr(plan, "contact", None)
     if contact is not None and not contact.is_linear:
         from simulator.engine.nonlinear import NonlinearModel

@@ -187,8 +187,42 @@ class RunPlan:
     scenario: "Scenario | None" = None
     contact: Contact = LINEAR
     welch_q: int = 0
+    #: Any vehicle but the paper's bogie: each input's row offset on the track grid (wheelset k reads
+    #: row s k + input_rows[k]; the rearmost 0, the largest n_a). Empty for the paper's bogie: (n_a, 0).
+    input_rows: tuple = ()
 
     # ---------------------------------------------------------------- derived (cheap)
+
+    @property
+    def vehicle_model(self):
+        """The :class:`~simulator.model.vehicle.VehicleModel` of a vehicle, None for the paper's bogie."""
+        from simulator.model.vehicle import as_model
+
+        return as_model(self.params)
+
+    @property
+    def input_names(self) -> tuple[str, ...]:
+        """The inputs, in the order of u: ``eta_front``, ``eta_rear``, or a vehicle's ``eta_<wheelset>``."""
+        model = self.vehicle_model
+        return ("eta_front", "eta_rear") if model is None else model.inputs
+
+    @property
+    def input_offsets(self) -> tuple[int, ...]:
+        """Each input's row offset on the track grid (the paper's bogie: front n_a, rear 0)."""
+        return (self.n_a, 0) if not self.input_rows else tuple(self.input_rows)
+
+    @property
+    def input_geometry(self):
+        """The inputs' geometry for the frequency responses of :mod:`simulator.engine.integrators`: the
+        paper's half wheelbase a [m], or a vehicle's wheelset positions x_k [m]."""
+        model = self.vehicle_model
+        return self.params.a if model is None else model.input_offsets_m
+
+    @property
+    def n_states(self) -> int:
+        """Length of the state x (12 for the paper's bogie)."""
+        model = self.vehicle_model
+        return 12 if model is None else model.n_states
 
     @property
     def samples_per_step(self) -> int:
@@ -257,6 +291,9 @@ class RunPlan:
         """The state space at the plan's speed with the plan's outputs (built once)."""
         from simulator.model.matrices import state_space
 
+        model = self.vehicle_model
+        if model is not None:
+            return model.state_space(self.speed, self.outputs)
         return state_space(self.params, self.speed, self.outputs)
 
     @functools.cached_property
@@ -293,7 +330,9 @@ class RunPlan:
 
     def with_outputs(self, outputs) -> "RunPlan":
         """The same plan with another output selection (the cached matrices are rebuilt)."""
-        return dataclasses.replace(self, outputs=as_outputs(outputs))
+        model = self.vehicle_model
+        return dataclasses.replace(self, outputs=as_outputs(outputs) if model is None else
+                                   model.resolve_outputs(outputs))
 
 
 def _check_int(name: str, value, low: int) -> int:
@@ -380,9 +419,20 @@ def plan_run(
         # Refused before any work: the ARMA synthesis needs the rational shaping filter.
         raise InputError(f"track.method = 'filter' needs a spectrum with a rational shaping filter; {psd.name!r} "
                          "has none: use track.method = 'spectral'")
-    outs = as_outputs(outputs)
+    from simulator.model.vehicle import as_model
+
+    vehicle = as_model(params)
+    outs = as_outputs(outputs) if vehicle is None else vehicle.resolve_outputs(outputs)
     contact = LINEAR if contact is None else contact
     notes: list[str] = []
+    if vehicle is not None and not contact.is_linear:
+        raise InputError(f"vehicle {vehicle.vehicle.name!r}: the nonlinear contact ({contact.description}) runs the "
+                         "paper's bogie (y32-bogie) only so far; the linear contact runs any vehicle")
+    if vehicle is not None and allow_unstable:
+        raise InputError(f"vehicle {vehicle.vehicle.name!r}: --allow-unstable (growth runs) runs the paper's bogie "
+                         "(y32-bogie) only so far")
+    # the geometry of the inputs: the paper's half wheelbase, or a vehicle's wheelset positions
+    geometry = params.a if vehicle is None else vehicle.input_offsets_m
     from simulator.engine.nonlinear import check_method, flange_stability_limit
 
     check_method(m.name, contact)
@@ -394,7 +444,7 @@ def plan_run(
         raise InputError(
             f"speed {speed * 3.6:.6g} km/h is at or above the critical speed {vc * 3.6:.6g} km/h: the linear "
             "model has no stationary response (use --allow-unstable to simulate the growth)")
-    ss = state_space(params, speed)
+    ss = state_space(params, speed) if vehicle is None else vehicle.state_space(speed)
     lam = eigenvalues(params, speed)
     sigma_min = float(np.min(-lam.real)) if np.all(lam.real < 0) else 0.0
     limit = m.stability_limit(ss.A)
@@ -403,7 +453,7 @@ def plan_run(
     flange_limit = flange_stability_limit(params, speed, contact)
     limit = min(limit, flange_limit)
     if dt is None:
-        dt_max = integrators.default_dt(ss, params.a, speed, m.name, f_max=band[1])
+        dt_max = integrators.default_dt(ss, geometry, speed, m.name, f_max=band[1])
         if 0.5 * flange_limit < dt_max:
             dt_max = 0.5 * flange_limit
             notes.append(f"time step set by the flange stiffness: half the RK4 stability limit "
@@ -415,10 +465,23 @@ def plan_run(
             raise InputError(f"time step {float(dt):.6g} s exceeds the RK4 stability limit {flange_limit:.6g} s "
                              f"of the wheelsets in flange contact (k_f = {contact.flange_stiffness_n_m:.3g} N/m)")
         dt_max, requested = float(dt), float(dt)
-    dt_used, n_a = integrators.exact_grid_dt(dt_max, params.a, speed, m.name)
-    if requested is not None and dt_used != requested:
-        notes.append(f"time step nudged from {requested:.6g} s to {dt_used:.6g} s so that 2a is "
-                     f"{n_a} track samples")
+    input_rows: tuple = ()
+    if vehicle is None:
+        dt_used, n_a = integrators.exact_grid_dt(dt_max, params.a, speed, m.name)
+        span, half_unit = 2 * params.a, params.a
+        if requested is not None and dt_used != requested:
+            notes.append(f"time step nudged from {requested:.6g} s to {dt_used:.6g} s so that 2a is "
+                         f"{n_a} track samples")
+    else:
+        # every wheelset's delay exact on the time grid (integrators.exact_grid)
+        dt_used, input_rows = integrators.exact_grid(geometry, speed, dt_max, m.name)
+        n_a = max(input_rows)
+        span = float(np.max(geometry) - np.min(geometry))
+        half_unit = integrators.common_grid_unit(geometry)[0] / 2
+        if dt_used != dt_max:
+            notes.append(f"time step {'nudged from ' + format(requested, '.6g') if requested else 'set to'} "
+                         f"{dt_used:.6g} s so that every wheelset's offset is a whole number of track samples "
+                         f"({', '.join(map(str, input_rows))})")
     s = m.samples_per_step
     dx = speed * dt_used / s
 
@@ -447,8 +510,8 @@ def plan_run(
         # The track carries only the statistics band (see the module docstring).
         f_lo, f_hi = effective_band(speed, band, lam_band)
         lam_eff = (speed / f_hi, speed / f_lo if f_lo > 0 else lam_band[1])
-        length = speed * dt_used * (n_warm + n_record) + 2 * params.a + dx
-        period = period_m or default_period(max(length, lam_eff[1]), params.a)
+        length = speed * dt_used * (n_warm + n_record) + span + dx
+        period = period_m or default_period(max(length, lam_eff[1]), half_unit)
         spectral = SpectralTrack(psd, period, lam_eff, amplitudes)
         spectral.samples(dx)  # the grid must divide the period
         if spectral.samples(dx) < s * (n_warm + n_record) + 1 + n_a:
@@ -469,7 +532,7 @@ def plan_run(
     from simulator.engine.ensemble import BLOCK_REALISATIONS
 
     track_samples = spectral.samples(dx) // track.coarse_factor if spectral is not None else 0
-    channels = len(outs) + 2  # the outputs and the two wheelset inputs
+    channels = len(outs) + (2 if vehicle is None else len(vehicle.inputs))  # the outputs and the wheelset inputs
     welch_bins = int(min(n_record, 2 ** 20))
     resources.check_memory(
         resources.run_memory_bytes(realisations, channels, -(-min(realisations, BLOCK_REALISATIONS) // LANES) * LANES,
@@ -482,7 +545,7 @@ def plan_run(
         n_a=n_a, n_warm=n_warm, n_record=n_record, realisations=realisations, seed=seed,
         band_hz=band, effective_band_hz=eff, track=track, critical_speed=float(vc), stability_limit=float(limit),
         sigma_min=sigma_min, allow_unstable=allow_unstable, notes=tuple(notes), scenario=scenario,
-        contact=contact, welch_q=int(welch_decimation or 0),
+        contact=contact, welch_q=int(welch_decimation or 0), input_rows=tuple(input_rows),
     )
 
 
@@ -512,7 +575,7 @@ def plan_from_scenario(scenario, *, allow_unstable: bool = False, **changes) -> 
         "track_method": "measured" if scenario["track.psd"] == "measured" else scenario["track.method"],
         "wavelength_band_m": (scenario["track.wavelength_min_m"], scenario["track.wavelength_max_m"]),
         "amplitudes": scenario["track.amplitudes"],
-        "outputs": scenario["simulation.outputs"],
+        "outputs": scenario["simulation.outputs"] if scenario.vehicle_name == "y32-bogie" else scenario.outputs,
         "contact": scenario.contact,
         "allow_large": scenario["simulation.allow_large"],
     }
@@ -524,5 +587,5 @@ def plan_from_scenario(scenario, *, allow_unstable: bool = False, **changes) -> 
         max_gap = scenario.speed_m_s / sim["band_hz"][1] / 4
         measured = scenario.measured_profile(max_gap_m=max_gap) if scenario.opens_files else \
             UnreadProfile(scenario["track.file"])
-    return plan_run(scenario.vehicle, scenario.speed_m_s, scenario.psd(), measured=measured,
+    return plan_run(scenario.vehicle_model, scenario.speed_m_s, scenario.psd(), measured=measured,
                     allow_unstable=allow_unstable, scenario=scenario, **sim)

@@ -170,6 +170,15 @@ def write_parameters(f: h5py.File, params) -> None:
     from simulator.model.parameters import PARAMETER_INFO
 
     g = f.require_group("parameters")
+    if hasattr(params, "builder"):  # a vehicle (simulator.model.vehicle): its built-in's parameters
+        from simulator.model.vehicles import VEHICLES
+
+        table = VEHICLES[params.name].parameters
+        for name, value in (params.parameters or {}).items():
+            if name in g:
+                del g[name]
+            new_dataset(g, name, table[name][0], table[name][1], data=float(value))
+        return
     for name, (unit, desc, _) in PARAMETER_INFO.items():
         if name in g:
             del g[name]

@@ -67,25 +67,54 @@ def state_names() -> list[tuple[str, int, str, str]]:
     return out
 
 
-def channel_paths(store: str, outputs=None, version: int = RUN_FORMAT_VERSION) -> dict[str, tuple[str, str]]:
+def plan_layout(plan) -> dict:
+    """The inputs and states of a run's layout: the paper's bogie's (``eta_front``, ``eta_rear``, the 12
+    states of :func:`state_names`), or a vehicle's (``eta_<wheelset>``; states named and with units from
+    its :class:`~simulator.model.vehicle.VehicleModel`, never inferred from a name)."""
+    model = getattr(plan, "vehicle_model", None)
+    if model is None:
+        return {"inputs": INPUT_CHANNELS, "states": None}
+    return {"inputs": tuple(model.inputs),
+            "states": tuple((n, i, u, f"{n} (state of {model.vehicle.name})")
+                            for i, (n, u) in enumerate(zip(model.state_names, model.state_units)))}
+
+
+def metadata_layout(metadata: dict) -> dict:
+    """:func:`plan_layout` from a run file's root attributes (``inputs``, ``state_names``, ``state_units``:
+    written for vehicles; a file without them is the paper's bogie's)."""
+    inputs = metadata.get("inputs")
+    if not inputs:
+        return {"inputs": INPUT_CHANNELS, "states": None}
+    names, units = list(metadata.get("state_names") or []), list(metadata.get("state_units") or [])
+    return {"inputs": tuple(inputs), "states": tuple((n, i, u, n) for i, (n, u) in enumerate(zip(names, units)))}
+
+
+def channel_paths(store: str, outputs=None, version: int = RUN_FORMAT_VERSION, *, inputs=INPUT_CHANNELS,
+                  states=None) -> dict[str, tuple[str, str]]:
     """Channel name -> (dataset path, units) of the histories a run file of this store holds.
 
     ``outputs``: the run's outputs (Output objects or names; default the three
-    frame accelerations).
+    frame accelerations). ``inputs``, ``states``: a vehicle's (:func:`plan_layout`); default the paper's
+    bogie's.
     """
-    from simulator.model.outputs import as_outputs
+    from simulator.model.outputs import Output, as_outputs
 
     if store == "statistics":
         return {}
-    outs = as_outputs(outputs)
+    if isinstance(outputs, (tuple, list)) and outputs and all(isinstance(o, Output) for o in outputs):
+        outs = tuple(outputs)
+    elif inputs is not INPUT_CHANNELS and outputs is not None:  # a vehicle's outputs by name: units unknown here
+        outs = tuple(Output(str(o), "", "", "", "", "") for o in outputs)
+    else:
+        outs = as_outputs(outputs)
     if version == 1:
         back = {v: k for k, v in V1_ACCELERATIONS.items()}
         out = {o.name: (f"acceleration/{back[o.name]}", o.unit) for o in outs}
     else:
         out = {o.name: (f"output/{o.name}", o.unit) for o in outs}
-    out.update({c: (f"input/{c}", "m") for c in INPUT_CHANNELS})
+    out.update({c: (f"input/{c}", "m") for c in inputs})
     if store == "all":
-        out.update({n: (f"state/{n}", u) for n, _, u, _ in state_names()})
+        out.update({n: (f"state/{n}", u) for n, _, u, _ in (state_names() if states is None else states)})
     return out
 
 
@@ -219,28 +248,33 @@ def history_group(f, gname, t, r):
     return g
 
 
-def _long_name(name: str, outputs) -> str:
+def _long_name(name: str, outputs, states=None) -> str:
     from simulator.model.outputs import BY_NAME
 
+    own = {o.name: o.long_name for o in outputs if hasattr(o, "long_name")}
+    if name in own:
+        return own[name]
     if name in BY_NAME:
         return BY_NAME[name].long_name
     if name in _INPUT_DESC:
         return _INPUT_DESC[name]
-    return dict((n, d) for n, _, _, d in state_names())[name]
+    if name.startswith("eta_"):
+        return f"track alignment under wheelset {name[4:]}"
+    return dict((n, d) for n, _, _, d in (state_names() if states is None else states))[name]
 
 
 def _create_layout(f, *, n_r, time_axis, realisations, store, outputs, dtype, compression, time_chunk,
-                   chunk_rows=1):
+                   chunk_rows=1, inputs=INPUT_CHANNELS, states=None):
     """Scales, history datasets and the per-realisation statistics of a run file."""
     t, r = write_scales(f, time_axis, realisations)
     n_t = len(time_axis)
     chunks = (max(1, min(n_r, chunk_rows)), max(1, min(n_t, time_chunk)))
     groups = {}
-    for name, (path, unit) in channel_paths(store, outputs).items():
+    for name, (path, unit) in channel_paths(store, outputs, inputs=inputs, states=states).items():
         gname, dname = path.split("/")
         if gname not in groups:
             groups[gname] = history_group(f, gname, t, r)
-        d = h5.new_dataset(groups[gname], dname, unit, _long_name(name, outputs), shape=(n_r, n_t), dtype=dtype,
+        d = h5.new_dataset(groups[gname], dname, unit, _long_name(name, outputs, states), shape=(n_r, n_t), dtype=dtype,
                            chunks=chunks, compression=compression, fill=np.nan)
         h5.attach(d, r, t)
     st = f.require_group("statistics")
@@ -254,15 +288,20 @@ def _create_layout(f, *, n_r, time_axis, realisations, store, outputs, dtype, co
     h5.attach(ms, r, ch)
 
 
-def _write_chunk(f: h5py.File, chunk, rows: slice, names: list[str], states: bool) -> None:
+def _write_chunk(f: h5py.File, chunk, rows: slice, names: list[str], states: bool, layout=None) -> None:
     """Write an engine chunk's histories into rows ``rows`` of a run (or part) file's datasets."""
+    layout = layout or {"inputs": INPUT_CHANNELS, "states": None}
     ts = slice(chunk.step0, chunk.step0 + chunk.outputs.shape[2])
     for i, name in enumerate(names):
         _put(f["output/" + name], rows, ts, chunk.outputs[:, i, :])
-    _put(f["input/eta_front"], rows, ts, chunk.eta_front)
-    _put(f["input/eta_rear"], rows, ts, chunk.eta_rear)
+    if layout["inputs"] is INPUT_CHANNELS:
+        _put(f["input/eta_front"], rows, ts, chunk.eta_front)
+        _put(f["input/eta_rear"], rows, ts, chunk.eta_rear)
+    else:
+        for name in layout["inputs"]:
+            _put(f["input/" + name], rows, ts, chunk.input(name))
     if states and chunk.states is not None:
-        for name, i, _, _ in state_names():
+        for name, i, _, _ in (state_names() if layout["states"] is None else layout["states"]):
             _put(f["state/" + name], rows, ts, chunk.states[:, i, :])
 
 
@@ -407,6 +446,7 @@ class RunWriter:
         self.store = store
         self.float32 = bool(float32)
         self.names = list(plan.output_names)
+        self.layout = plan_layout(plan)
         self.wants_histories = store != "statistics"
         self.wants_states = store == "all"
         self.completed = 0
@@ -448,11 +488,17 @@ class RunWriter:
             for k, v in _plan_attrs(plan, store, self.float32).items():
                 f.attrs[k] = v
             h5.write_parameters(f, plan.params)
+            if self.layout["inputs"] is not INPUT_CHANNELS:  # a vehicle: its name, inputs and states
+                f.attrs["vehicle"] = plan.vehicle_model.vehicle.name
+                f.attrs["inputs"] = np.array(self.layout["inputs"], dtype=h5.STRING)
+                f.attrs["input_offsets_m"] = np.asarray(plan.vehicle_model.input_offsets_m, dtype=float)
+                f.attrs["state_names"] = np.array([n for n, _, _, _ in self.layout["states"]], dtype=h5.STRING)
+                f.attrs["state_units"] = np.array([u for _, _, u, _ in self.layout["states"]], dtype=h5.STRING)
             _write_psd_table(f, plan.psd)
             _create_layout(f, n_r=int(plan.realisations), time_axis=_TimeAxis(int(plan.n_record), float(plan.dt)),
                            realisations=np.arange(int(plan.realisations)), store=store, outputs=plan.outputs,
                            dtype="f4" if self.float32 else "f8", compression=compression, time_chunk=int(time_chunk),
-                           chunk_rows=int(chunk_rows))
+                           chunk_rows=int(chunk_rows), **self.layout)
             f.flush()
         except BaseException:
             # A refused resume leaves the partial as it was; a new file that failed
@@ -546,7 +592,7 @@ class RunWriter:
         if not self.wants_histories or self._compressed:
             return 0.0  # compressed: its size is not known beforehand; the margin and the write checks remain
         per_sample = 4 if self.float32 else 8
-        channels = len(channel_paths(self.store, self.plan.outputs))
+        channels = len(channel_paths(self.store, self.plan.outputs, **self.layout))
         n_t = -(-int(self.plan.n_record) // TIME_CHUNK) * TIME_CHUNK
         rows = -(-int(rows) // CHUNK_ROWS) * CHUNK_ROWS + CHUNK_ROWS  # a chunk shared with the next block
         return float(rows) * n_t * channels * per_sample
@@ -592,7 +638,7 @@ class RunWriter:
         if chunk.step0 + n_k > f["time"].shape[0]:
             raise ValueError(f"chunk steps {chunk.step0}:{chunk.step0 + n_k} beyond the planned "
                              f"{f['time'].shape[0]}")
-        self._guarded("histories", _write_chunk, f, chunk, rs, self.names, self.wants_states)
+        self._guarded("histories", _write_chunk, f, chunk, rs, self.names, self.wants_states, self.layout)
 
     def end_block(self, block) -> None:
         """Store a finished block: its mean squares, the accumulators' checkpoints, the count."""
@@ -716,7 +762,7 @@ class RunWriter:
                 raise InputError(f"{str(path)!r} is not a complete {PART_FORMAT} file")
             r0, r1 = int(p.attrs["start"]), int(p.attrs["stop"])
             n_t = int(f["time"].shape[0])
-            for name, (dpath, _) in channel_paths(self.store, self.plan.outputs).items():
+            for name, (dpath, _) in channel_paths(self.store, self.plan.outputs, **self.layout).items():
                 src, dst = p[dpath], f[dpath]
                 if src.shape != (r1 - r0, n_t):
                     raise InputError(f"{str(path)!r}: {dpath} has shape {src.shape}, expected {(r1 - r0, n_t)}")
@@ -759,6 +805,7 @@ class RunPartWriter:
         self.partial = self.path.with_name(f"{self.path.name}.{uuid.uuid4().hex[:8]}.partial")
         self.r0, self.r1, self.store = int(start), int(stop), store
         self.names = list(plan.output_names)
+        self.layout = plan_layout(plan)
         self.wants_histories = True
         self.wants_states = store == "all"
         n, n_t = self.r1 - self.r0, int(plan.n_record)
@@ -767,7 +814,7 @@ class RunPartWriter:
         f.attrs["start"], f.attrs["stop"], f.attrs["store"] = self.r0, self.r1, store
         f.attrs["complete"] = False
         chunks = (max(1, min(n, CHUNK_ROWS)), max(1, min(n_t, TIME_CHUNK)))
-        for _, (dpath, unit) in channel_paths(store, plan.outputs).items():
+        for _, (dpath, unit) in channel_paths(store, plan.outputs, **self.layout).items():
             d = f.create_dataset(dpath, shape=(n, n_t), dtype="f4" if float32 else "f8", chunks=chunks,
                                  fillvalue=np.nan)
             h5.set_units(d, unit)
@@ -779,7 +826,7 @@ class RunPartWriter:
         if chunk.outputs is None:
             return
         rs = slice(chunk.realisations.start - self.r0, chunk.realisations.stop - self.r0)
-        _write_chunk(self._f, chunk, rs, self.names, self.wants_states)
+        _write_chunk(self._f, chunk, rs, self.names, self.wants_states, self.layout)
 
     def end_block(self, block) -> None:
         self._f.flush()
@@ -840,8 +887,9 @@ class Run:
         self.parameters, self.parameter_units = h5.read_parameters(f)
         self.outputs = tuple(self.metadata.get("outputs") or V1_ACCELERATIONS.values())
         store = self.metadata.get("store", "histories")
+        self.layout = metadata_layout(self.metadata)
         self.channels = {n: (p, h5.units_of(f[p], u)) for n, (p, u) in
-                         channel_paths(store, list(self.outputs), self.version).items() if p in f}
+                         channel_paths(store, list(self.outputs), self.version, **self.layout).items() if p in f}
 
     # -------------------------------------------------------------- access
 

@@ -281,7 +281,9 @@ class Vehicle:
     wheelsets: tuple
     points: tuple = ()
     default_outputs: tuple = ()
-    parameters: Mapping | None = None
+    # (the description is the bodies, elements and wheelsets: the parameters it was made from add nothing
+    # to its equality or hash)
+    parameters: Mapping | None = dataclasses.field(default=None, compare=False)
     builder: Callable | None = dataclasses.field(default=None, compare=False, repr=False)
     description: str = ""
 

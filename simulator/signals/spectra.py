@@ -263,6 +263,18 @@ def welch_segment_length(fs: float, n_available: int, bandwidth_hz: float, bins_
     return int(nperseg)
 
 
+def _inputs(plan) -> tuple:
+    """The run's inputs (``plan.input_names``; the paper's two where a plan-like object names none)."""
+    return tuple(getattr(plan, "input_names", ("eta_front", "eta_rear")))
+
+
+def _chunk_input(chunk, name: str):
+    """A chunk's input history by name (any object with ``eta_front``/``eta_rear`` for the paper's two)."""
+    if name in ("eta_front", "eta_rear") and hasattr(chunk, name):
+        return getattr(chunk, name)
+    return chunk.input(name)
+
+
 class WelchAccumulator:
     """Per-realisation Welch PSDs, accumulated from streamed chunks (an engine accumulator).
 
@@ -335,6 +347,8 @@ class WelchAccumulator:
         self.fs, self.nperseg, self.band = float(fs) / self.decimation, int(nperseg), band
         self._dec = None
         self.channels = tuple(channels) if channels is not None else self.CHANNELS
+        #: The input channels (``eta_...``: the wheelsets' alignments), after the outputs.
+        self.inputs = tuple(c for c in self.channels if c.startswith("eta_"))
         self.units = tuple(units) if units is not None else ("m/s^2",) * 3 + ("m", "m")
         if len(self.units) != len(self.channels):
             raise InputError("WelchAccumulator: one unit per channel")
@@ -353,8 +367,9 @@ class WelchAccumulator:
     def for_plan(cls, plan, band=None) -> "WelchAccumulator":
         """The accumulator of a run: its outputs and inputs at 1/dt, the plan's segment length."""
         return cls(1.0 / plan.dt, plan.welch_nperseg, plan.effective_band_hz if band is None else band,
-                   channels=plan.output_names + ("eta_front", "eta_rear"),
-                   units=tuple(o.unit for o in plan.outputs) + ("m", "m"), decimation=plan.welch_decimation)
+                   channels=plan.output_names + _inputs(plan),
+                   units=tuple(o.unit for o in plan.outputs) + ("m",) * len(_inputs(plan)),
+                   decimation=plan.welch_decimation)
 
     def input_gain(self, f) -> np.ndarray:
         """Power gain of the decimating FIR at f [Hz] (1 without decimation)."""
@@ -394,27 +409,27 @@ class WelchAccumulator:
         if getattr(chunk, "kernel", None) is not None and chunk.kernel.y is not None:
             self._accept_kernel(chunk.kernel)
             return
-        data = np.concatenate([np.asarray(chunk.outputs).transpose(1, 0, 2), chunk.eta_front[None],
-                               chunk.eta_rear[None]])
+        data = np.concatenate([np.asarray(chunk.outputs).transpose(1, 0, 2)]
+                              + [np.asarray(_chunk_input(chunk, name))[None] for name in self.inputs])
         if data.shape[0] != len(self.channels):
             raise InputError(f"WelchAccumulator of {len(self.channels)} channels got {data.shape[0]}")
         self._push_decimated(data)
 
     def _accept_kernel(self, k) -> None:
         """A chunk in the kernels' layout: time first, decimated before any transpose."""
-        n_y = k.y.shape[1]
-        if n_y + 2 != len(self.channels):
-            raise InputError(f"WelchAccumulator of {len(self.channels)} channels got {n_y + 2}")
-        x = np.empty((k.n_k, n_y + 2, k.n_r))
+        n_y, n_in = k.y.shape[1], len(self.inputs)
+        if n_y + n_in != len(self.channels):
+            raise InputError(f"WelchAccumulator of {len(self.channels)} channels got {n_y + n_in}")
+        x = np.empty((k.n_k, n_y + n_in, k.n_r))
         x[:, :n_y] = k.y[:, :, :k.n_r]
-        x[:, n_y] = k.eta("front")
-        x[:, n_y + 1] = k.eta("rear")
+        for j, name in enumerate(self.inputs):
+            x[:, n_y + j] = k.eta(name)
         if self.decimation > 1:
             from simulator.signals.decimation import StreamingFIRDecimator
 
             if self._dec is None:  # a new block: its own filter history
                 self._dec = StreamingFIRDecimator(self.decimation)
-            x = self._dec.time_first(x.reshape(k.n_k, -1)).reshape(-1, n_y + 2, k.n_r)
+            x = self._dec.time_first(x.reshape(k.n_k, -1)).reshape(-1, n_y + n_in, k.n_r)
             if x.shape[0] == 0:
                 return
         self._push(np.ascontiguousarray(x.transpose(1, 2, 0)))

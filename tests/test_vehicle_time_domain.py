@@ -1,0 +1,138 @@
+"""The time domain of any vehicle (issue 24): the dense one-step-map kernel, the inputs at their
+offsets, run files of a vehicle, and the coach's Monte-Carlo statistics against its frequency domain.
+
+Independent references: the paper's bogie's own generated kernels (for the bogie described as data
+and run through the generic path), the stated offsets of the wheelsets, and the frequency domain
+with the chi-square and t bands of :mod:`simulator.analysis.validation`.
+"""
+
+from __future__ import annotations
+
+import h5py
+import numpy as np
+import pytest
+
+from simulator.analysis.validation import run_and_validate, validate
+from simulator.engine import _generic_kernels, _kernels
+from simulator.engine.ensemble import Chunk, run_ensemble
+from simulator.engine.plan import plan_from_scenario, plan_run
+from simulator.model.parameters import Y32
+from simulator.model.vehicles import get_vehicle, y32_vehicle
+from simulator.scenario import apply_overrides, load_scenario
+from simulator.track.psd import get_psd
+
+PSD = get_psd("ore-alignment", "low", "paper")
+V200 = 200 / 3.6
+
+
+def _coach(*over):
+    return apply_overrides(load_scenario(), ["vehicle.model=coach-y32", *over])
+
+
+def test_lane_blocks_match():
+    # run_lanes pads to the generated kernels' LANES; the generic kernel blocks by its own
+    assert _generic_kernels.LANES == _kernels.LANES
+
+
+@pytest.mark.parametrize("method", ["rk4", "exact"])
+def test_the_papers_bogie_as_data_runs_as_the_paper(method):
+    # The same bogie through two independent paths: its BogieParameters (the generated, unrolled kernels,
+    # RK4 stages or the modal exact map) and its element description (the dense one-step map of any
+    # vehicle, its grid from exact_grid, its steady-state start from the offsets). Same seed, same
+    # track: the per-realisation mean squares agree to rounding. Measured 2e-14 (rk4) and 4e-13 (exact,
+    # modal against dense map) relative; 1e-9 bounds the rounding over 8000 steps and is 1e6 below
+    # what a wrong offset, delay or input gain moves (percent level).
+    kw = dict(method=method, duration=8.0, realisations=8, seed=5)
+    a = run_ensemble(plan_run(Y32, V200, PSD, **kw))
+    plan_v = plan_run(y32_vehicle(Y32), V200, PSD, **kw)
+    b = run_ensemble(plan_v)
+    assert plan_v.input_rows == (plan_v.n_a, 0) and plan_v.dt == a.plan.dt
+    np.testing.assert_allclose(b.mean_square, a.mean_square, rtol=1e-9)
+    np.testing.assert_allclose(b.expected, a.expected, rtol=1e-9)
+
+
+def test_the_wheelsets_read_the_track_at_their_offsets():
+    # exact method (one track sample per step): wheelset 4 (rearmost) at step k + n sees what wheelset 1 saw
+    # at step k when n = its offset 539 (2L + 2a = 21.56 m = 539 x 0.04 m at dx = 0.04 m ...): every
+    # input is the same profile delayed exactly by its wheelset's distance (integrators.exact_grid).
+    plan = plan_from_scenario(_coach("simulation.method=exact", "simulation.duration_s=6",
+                                     "simulation.realisations=2"))
+    rows = plan.input_rows
+    assert plan.input_names == ("eta_1", "eta_2", "eta_3", "eta_4") and rows[-1] == 0
+    dx = plan.speed * plan.dt
+    x = np.array([w.x_m for w in plan.params.wheelsets])
+    np.testing.assert_allclose(np.array(rows) * dx, x - x.min(), rtol=1e-12)
+
+    class Keep:
+        wants_histories, wants_states = True, False
+        chunks = []
+
+        def start(self, plan): pass
+        def accept(self, chunk): self.chunks.append({n: chunk.input(n).copy() for n in plan.input_names})
+        def end_block(self, block): pass
+        def finish(self): pass
+
+    keep = Keep()
+    run_ensemble(plan, [keep])
+    eta = {n: np.concatenate([c[n] for c in keep.chunks], axis=1) for n in plan.input_names}
+    for name, r in zip(plan.input_names, rows):
+        lag = rows[0] - r  # wheelset 1 is rows[0] samples ahead of the rearmost
+        np.testing.assert_array_equal(eta[name][:, lag:], eta["eta_1"][:, :eta["eta_1"].shape[1] - lag])
+
+
+@pytest.mark.parametrize("c_yd", [2.5e5, 0.0])
+def test_coach_monte_carlo_agrees_with_its_frequency_domain(c_yd):
+    # 64 x 30 s of the coach at 200 km/h: the r.m.s. within t(99.73 %) standard errors of the exact
+    # expectation and the Welch PSD within its chi-square band (validation's criteria, false-alarm rate
+    # 0.27 % per check, docs/calibration.md). With and without yaw dampers.
+    plan = plan_from_scenario(_coach(f"c_yd={c_yd}", "simulation.duration_s=30"))
+    result, report, _ = run_and_validate(plan)
+    assert report.passed, report.as_dict()
+    assert [o.name for o in plan.outputs] == ["carbody_acceleration_front", "carbody_acceleration_centre",
+                                              "carbody_acceleration_rear"]
+    assert np.all(np.abs(result.rms / result.predicted - 1) < 5e-3)
+
+
+def test_validation_sees_the_wrong_vehicle():
+    # The same ensemble validated against the coach WITHOUT yaw dampers (its carbody acceleration is
+    # 13-42 % higher at 200 km/h) must fail: the standard errors are 0.2 %.
+    plan = plan_from_scenario(_coach("simulation.duration_s=30"))
+    result, report, acc = run_and_validate(plan)
+    assert report.passed
+    wrong = plan_from_scenario(_coach("simulation.duration_s=30", "c_yd=0"))
+    bad = validate(wrong, result.mean_square, acc.freqs, acc.mean_psd, acc.nperseg, acc.segments,
+                   decimation=acc.decimation)
+    assert not bad.passed
+
+
+def test_a_vehicles_run_file(tmp_path, capsys):
+    from simulator.cli import main
+
+    out = tmp_path / "coach.h5"
+    # 16 x 8 s: short records of a process with 0.5 Hz carbody modes are far from Gaussian in their mean
+    # squares (4 x 4 s fails the r.m.s. check on this seed, for the paper's bogie too); the layout is the point here
+    assert main(["simulate", "coach-y32-200kmh", "--realisations", "16", "--duration", "8", "--store", "all",
+                 "--outputs", "carbody_acceleration,guiding_force_4", "--out", str(out), "--quiet"]) == 0
+    with h5py.File(out, "r") as f:
+        assert sorted(k for k in f["input"] if k.startswith("eta_")) == ["eta_1", "eta_2", "eta_3", "eta_4"]
+        assert f.attrs["vehicle"] == "coach-y32"
+        # units from the model, never inferred from a name
+        assert f["state/carbody.phi"].attrs["units"] == "rad"
+        assert f["state/frame_2.yaw_damper_right.stroke"].attrs["units"] == "m"
+        assert f["state/wheelset_3.y_rate"].attrs["units"] == "m/s"
+        assert len([k for k in f["state"] if k not in ("time", "realisation")]) == 34
+        assert float(f["parameters/c_yd"][()]) == 2.5e5 and f["parameters/m_c"].attrs["units"] == "kg"
+        assert "output/guiding_force_4" in f
+    capsys.readouterr()
+    assert main(["validate", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "statistics recomputed from the stored histories; the stored statistics agree" in text
+    assert "eta_4" in text
+    assert main(["export", str(out), "--channels", "eta_3,carbody.psi", "--out", str(tmp_path / "e.csv"),
+                 "--quiet"]) == 0
+
+
+def test_a_chunk_reads_a_vehicles_inputs_by_name():
+    y = np.zeros((2, 1, 5))
+    c = Chunk(range(2), 0, outputs=y, inputs={"eta_3": np.ones((2, 5))})
+    assert c.input("eta_3").shape == (2, 5) and c.input("eta_9") is None
