@@ -21,6 +21,7 @@ import pathlib
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 DEFAULT_OUTPUT = ROOT / "simulator" / "engine" / "_kernels.py"
+DEFAULT_VEHICLES_OUTPUT = ROOT / "simulator" / "engine" / "_vehicle_kernels.py"
 
 N = 12  # states
 NQ = 6  # generalised coordinates
@@ -839,9 +840,303 @@ def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--lanes", type=int, default=32, help="lanes per block (default 32)")
     ap.add_argument("--output", type=pathlib.Path, default=DEFAULT_OUTPUT)
+    ap.add_argument("--vehicles-output", type=pathlib.Path, default=DEFAULT_VEHICLES_OUTPUT,
+                    help="the built-in vehicles' kernels (default simulator/engine/_vehicle_kernels.py)")
     args = ap.parse_args(argv)
     args.output.write_text(generate(args.lanes))
     print(f"wrote {args.output} (LANES = {args.lanes})")
+    args.vehicles_output.write_text(generate_vehicles(args.lanes))
+    print(f"wrote {args.vehicles_output} (LANES = {args.lanes})")
+
+
+
+# ==============================================================================
+# Kernels of the built-in vehicles (simulator/engine/_vehicle_kernels.py)
+# ==============================================================================
+#: The structures the vehicle kernels are generated for: tag -> (vehicle, parameter changes). Each gives
+#: sizes (n states, K inputs) and the structural non-zeros of A and B (rk4); any vehicle of those sizes
+#: whose A and B have no other non-zeros runs them (simulator.engine.models.VehicleLinearModel), any
+#: other the dense kernel of simulator/engine/_generic_kernels.py.
+VEHICLE_STRUCTURES = {"coach_y32": ("coach-y32", {}), "coach_y32_no_yaw_dampers": ("coach-y32", {"c_yd": 0.0})}
+#: Speed [m/s] at which the structures are read (the creep terms' pattern does not depend on it).
+_STRUCTURE_SPEED = 55.0
+
+VEHICLE_HEADER = '''\
+# GENERATED FILE - DO NOT EDIT BY HAND.
+# Written by scripts/generate_kernels.py (LANES = {lanes}); edit the generator and re-run it.
+"""Numba kernels of the built-in vehicles' linear models (generated, see ``scripts/generate_kernels.py``).
+
+One pair per structure of :data:`STRUCTURES` (sizes and the structural non-zeros of A and B, read
+from the vehicle's description by the generator): the exact first-order-hold map in real
+block-diagonal (modal) coordinates, ``vx_exact_modal_<tag>``, and classical RK4 on the sparse A,
+``vx_rk4_<tag>``. Every sum is written out term by term (the state in registers, the lane loop
+innermost, so that it vectorises); the matrices stay runtime arguments. Layout as in
+:mod:`simulator.engine._kernels`, with K inputs each read at its own row offset ``offs[j]``
+(rk4: rows 2k, 2k + 1, 2k + 2 plus the offset; exact: rows k, k + 1). The validity maxima take
+each wheelset's lateral, lateral-rate and yaw states (``wy``, ``wyd``, ``wpsi``).
+"""
+
+import numpy as np
+from numba import njit, prange
+
+LANES = {lanes}
+OUTPUT_GROUP = {G}
+_JIT = dict(cache=True, nogil=True, fastmath={{"contract"}}, error_model="numpy", boundscheck=False)
+_PJIT = dict(_JIT, parallel=True)
+
+
+@njit(**_JIT)
+def _to_modal(xs, ws, tinv, g1, u):
+    """xs <- tinv (xs - g1 u) on a block's lanes (u (K, LANES)); ws is scratch."""
+    n = xs.shape[0]
+    for i in range(n):
+        for l in range(LANES):
+            ws[i, l] = xs[i, l]
+        for j in range(u.shape[0]):
+            for l in range(LANES):
+                ws[i, l] -= g1[i, j] * u[j, l]
+    for i in range(n):
+        for l in range(LANES):
+            xs[i, l] = 0.0
+        for j in range(n):
+            for l in range(LANES):
+                xs[i, l] += tinv[i, j] * ws[j, l]
+
+
+@njit(**_JIT)
+def _from_modal(out, xs, t, g1, u):
+    """out <- t xs + g1 u on a block's lanes."""
+    n = xs.shape[0]
+    for i in range(n):
+        for l in range(LANES):
+            out[i, l] = 0.0
+        for j in range(u.shape[0]):
+            for l in range(LANES):
+                out[i, l] += g1[i, j] * u[j, l]
+        for j in range(n):
+            for l in range(LANES):
+                out[i, l] += t[i, j] * xs[j, l]
+
+
+@njit(**_JIT)
+def _read_inputs(u, eta, offs, row, l0):
+    for j in range(offs.size):
+        for l in range(LANES):
+            u[j, l] = eta[row + offs[j], l0 + l]
+'''
+
+
+def _vehicle_structure(tag: str):
+    """(n, K, A pattern [(i, j)], B pattern [(i, k)], vehicle name) of a structure of VEHICLE_STRUCTURES."""
+    import sys
+
+    sys.path.insert(0, str(ROOT))
+    from simulator.model.vehicle import VehicleModel
+    from simulator.model.vehicles import get_vehicle
+
+    name, changes = VEHICLE_STRUCTURES[tag]
+    A, B = VehicleModel(get_vehicle(name, **changes)).first_order(_STRUCTURE_SPEED)
+    pa = [tuple(map(int, p)) for p in zip(*A.nonzero())]
+    pb = [tuple(map(int, p)) for p in zip(*B.nonzero())]
+    return A.shape[0], B.shape[1], pa, pb, name
+
+
+def _v_outputs(w: _Code, X: list[str], U: str, K: int, carr: str, darr: str, indent: int) -> None:
+    """Every output group (rows of c / ct padded to G) at step k from the lane's state X and inputs."""
+    n = len(X)
+    w("for g in range(ng):", indent)
+    w(f"r0 = {G} * g", indent + 1)
+    w("for l in range(LANES):", indent + 1)
+    w("; ".join(f"v{j} = {X[j]}" for j in range(n)), indent + 2)
+    w("; ".join(f"w{j} = {U}[{j}, l]" for j in range(K)), indent + 2)
+    for i in range(G):
+        terms = [f"{carr}[r0 + {i}, {j}] * v{j}" for j in range(n)] + [f"{darr}[r0 + {i}, {j}] * w{j}"
+                                                                       for j in range(K)]
+        w(f"o{i} = " + _sum(terms), indent + 2)
+    for i in range(G):
+        w(f"ys[r0 + {i}, l] = o{i}", indent + 2)
+        w(f"sq[r0 + {i}, l] += o{i} * o{i}", indent + 2)
+
+
+def _v_prologue(w: _Code, name: str, args: str, doc: str, n: int, K: int) -> None:
+    w("")
+    w("")
+    w("@njit(**_JIT)")
+    w(f"def {name}({args}):")
+    w(f'"""{doc}"""', 1)
+    w("l0 = blk * LANES", 1)
+    w("ny = sumsq.shape[0]", 1)
+    w(f"ng = -(-ny // {G})", 1)
+    w(f"xs = np.empty(({n}, LANES))", 1)
+    w(f"ws = np.empty(({n}, LANES))", 1)
+    w(f"u = np.empty(({K}, LANES))", 1)
+    w(f"ys = np.empty((ng * {G}, LANES))", 1)
+    w(f"sq = np.zeros((ng * {G}, LANES))", 1)
+    w(f"for i in range({n}):", 1)
+    w("for l in range(LANES):", 2)
+    w("xs[i, l] = x[i, l0 + l]", 3)
+    w("for i in range(ny):", 1)
+    w("for l in range(LANES):", 2)
+    w("sq[i, l] = sumsq[i, l0 + l]", 3)
+    _vmax_init(w)
+
+
+def _v_vmax(w: _Code, K: int, row: dict, indent: int) -> None:
+    """max |y_j - eta_j| and |y_j' inv_v - psi_j| over the wheelsets; ``row(kind, j)`` the lane's value."""
+    for j in range(K):
+        w(f"dv = abs({row('y', j)} - u[{j}, l])", indent)
+        w("vm0[l] = dv if dv > vm0[l] else vm0[l]", indent)
+        w(f"dv = abs(({row('yd', j)}) * inv_v - ({row('psi', j)}))", indent)
+        w("vm1[l] = dv if dv > vm1[l] else vm1[l]", indent)
+
+
+def gen_vehicle_exact_modal(w: _Code, tag: str, n: int, K: int) -> None:
+    name = f"vx_exact_modal_{tag}"
+    args = ("x, eta, offs, n_steps, lam, gz, t, tinv, g1, ct, dw, out, states, sumsq, vmax, want_out, want_states, "
+            "want_vmax, wy, wyd, wpsi, inv_v")
+    _v_prologue(w, f"_{name}_block", "blk, " + args, f"One block of LANES lanes of :func:`{name}`.", n, K)
+    Z = [f"z{j}" for j in range(n)]
+    w("if want_states and n_steps > 0:", 1)
+    w(f"for i in range({n}):", 2)
+    w("for l in range(LANES):", 3)
+    w("states[0, i, l0 + l] = xs[i, l]", 4)
+    w("_read_inputs(u, eta, offs, 0, l0)", 1)
+    w("_to_modal(xs, ws, tinv, g1, u)", 1)
+    w("; ".join(f"ry{j} = wy[{j}]; rv{j} = wyd[{j}]; rp{j} = wpsi[{j}]" for j in range(K)), 1)
+    w("for k in range(n_steps):", 1)
+    w("_read_inputs(u, eta, offs, k, l0)", 2)
+    w("if want_states and k > 0:", 2)
+    w("_from_modal(ws, xs, t, g1, u)", 3)
+    w(f"for i in range({n}):", 3)
+    w("for l in range(LANES):", 4)
+    w("states[k, i, l0 + l] = ws[i, l]", 5)
+    w("if want_vmax:", 2)
+    w("for l in range(LANES):", 3)
+    w("; ".join(f"z{j} = xs[{j}, l]" for j in range(n)), 4)
+
+    def row(kind, j):
+        r = {"y": f"ry{j}", "yd": f"rv{j}", "psi": f"rp{j}"}[kind]
+        return _sum([f"t[{r}, {c}] * z{c}" for c in range(n)] + [f"g1[{r}, {m}] * u[{m}, l]" for m in range(K)])
+
+    _v_vmax(w, K, row, 4)
+    _v_outputs(w, [f"xs[{j}, l]" for j in range(n)], "u", K, "ct", "dw", 2)
+    w("for l in range(LANES):", 2)
+    w("; ".join(f"z{j} = xs[{j}, l]" for j in range(n)), 3)
+    w("; ".join(f"w{j} = u[{j}, l]" for j in range(K)), 3)
+    for i in range(n):
+        b = 2 * (i // 2)
+        terms = [f"lam[{i}, 0] * z{b}", f"lam[{i}, 1] * z{b + 1}"] + [f"gz[{i}, {j}] * w{j}" for j in range(K)]
+        w(f"xs[{i}, l] = " + _sum(terms), 3)
+    _outputs(w, 2)
+    w("_read_inputs(u, eta, offs, n_steps, l0)", 1)
+    w("_from_modal(ws, xs, t, g1, u)", 1)
+    w(f"for i in range({n}):", 1)
+    w("for l in range(LANES):", 2)
+    w("xs[i, l] = ws[i, l]", 3)
+    _v_epilogue(w, n)
+    w(f'''
+
+@njit(**_PJIT)
+def {name}({args}):
+    """Exact (first-order-hold) steps of a vehicle of {n} states and {K} inputs in modal coordinates.
+
+    w = x - g1 u = t z, z+ = lam z + gz u_k (lam ({n}, 2): row i of the 2x2 block of i), y = ct z + dw u_k,
+    u_k[j] = eta[k + offs[j]]; ct, dw padded to a multiple of {G} rows. As
+    :func:`simulator.engine._kernels.exact_modal_chunk` for K inputs.
+    """
+    for blk in prange(x.shape[1] // LANES):
+        _{name}_block(np.int64(blk), {args})''')
+
+
+def _v_epilogue(w: _Code, n: int) -> None:
+    w("if want_vmax:", 1)
+    w("for l in range(LANES):", 2)
+    w("vmax[0, l0 + l] = vm0[l]; vmax[1, l0 + l] = vm1[l]", 3)
+    w(f"for i in range({n}):", 1)
+    w("for l in range(LANES):", 2)
+    w("x[i, l0 + l] = xs[i, l]", 3)
+    w("for i in range(ny):", 1)
+    w("for l in range(LANES):", 2)
+    w("sumsq[i, l0 + l] = sq[i, l]", 3)
+
+
+def gen_vehicle_rk4(w: _Code, tag: str, n: int, K: int, pa, pb) -> None:
+    name = f"vx_rk4_{tag}"
+    args = ("x, eta, offs, n_steps, a, b, c, d, dt, out, states, sumsq, vmax, want_out, want_states, want_vmax, "
+            "wy, wyd, wpsi, inv_v")
+    _v_prologue(w, f"_{name}_block", "blk, " + args, f"One block of LANES lanes of :func:`{name}`.", n, K)
+    w(f"uh = np.empty(({K}, LANES))", 1)
+    w(f"u1 = np.empty(({K}, LANES))", 1)
+    w("h = dt; h2 = 0.5 * dt; h6 = dt / 6.0", 1)
+    w("; ".join(f"ry{j} = wy[{j}]; rv{j} = wyd[{j}]; rp{j} = wpsi[{j}]" for j in range(K)), 1)
+    rows_a = {i: [j for (r, j) in pa if r == i] for i in range(n)}
+    rows_b = {i: [j for (r, j) in pb if r == i] for i in range(n)}
+    w("for k in range(n_steps):", 1)
+    w("_read_inputs(u, eta, offs, 2 * k, l0)", 2)
+    w("_read_inputs(uh, eta, offs, 2 * k + 1, l0)", 2)
+    w("_read_inputs(u1, eta, offs, 2 * k + 2, l0)", 2)
+    w("if want_states:", 2)
+    w(f"for i in range({n}):", 3)
+    w("for l in range(LANES):", 4)
+    w("states[k, i, l0 + l] = xs[i, l]", 5)
+    w("if want_vmax:", 2)
+    w("for l in range(LANES):", 3)
+    _v_vmax(w, K, lambda kind, j: f"xs[{ {'y': 'ry', 'yd': 'rv', 'psi': 'rp'}[kind] }{j}, l]", 4)
+    _v_outputs(w, [f"xs[{j}, l]" for j in range(n)], "u", K, "c", "d", 2)
+    w("for l in range(LANES):", 2)
+    ind = 3
+    w("; ".join(f"x{j} = xs[{j}, l]" for j in range(n)), ind)
+    for tagu, arr in (("0", "u"), ("h", "uh"), ("1", "u1")):
+        w("; ".join(f"u{tagu}_{j} = {arr}[{j}, l]" for j in range(K)), ind)
+
+    def stage(out, X, utag):
+        for i in range(n):
+            terms = [f"a[{i}, {j}] * {X[j]}" for j in rows_a[i]] + [f"b[{i}, {j}] * u{utag}_{j}" for j in rows_b[i]]
+            w(f"{out}{i} = " + (_sum(terms) if terms else "0.0"), ind)
+
+    X = [f"x{j}" for j in range(n)]
+    stage("k1_", X, "0")
+    for i in range(n):
+        w(f"X2_{i} = x{i} + h2 * k1_{i}", ind)
+    stage("k2_", [f"X2_{j}" for j in range(n)], "h")
+    for i in range(n):
+        w(f"X3_{i} = x{i} + h2 * k2_{i}", ind)
+    stage("k3_", [f"X3_{j}" for j in range(n)], "h")
+    for i in range(n):
+        w(f"X4_{i} = x{i} + h * k3_{i}", ind)
+    stage("k4_", [f"X4_{j}" for j in range(n)], "1")
+    for i in range(n):
+        w(f"xs[{i}, l] = x{i} + h6 * (k1_{i} + 2.0 * k2_{i} + 2.0 * k3_{i} + k4_{i})", ind)
+    _outputs(w, 2)
+    _v_epilogue(w, n)
+    w(f'''
+
+@njit(**_PJIT)
+def {name}({args}):
+    """Classical RK4 steps of x' = a x + b u for a vehicle of {n} states and {K} inputs, on the structural
+    non-zeros of a and b (PATTERNS[{tag!r}]); u[j] read at rows 2k, 2k + 1, 2k + 2 plus offs[j];
+    y = c x + d u(t_k) (c, d padded to a multiple of {G} rows)."""
+    for blk in prange(x.shape[1] // LANES):
+        _{name}_block(np.int64(blk), {args})''')
+
+
+def generate_vehicles(lanes: int = 32) -> str:
+    """The text of ``simulator/engine/_vehicle_kernels.py``."""
+    w = _Code()
+    w(VEHICLE_HEADER.format(lanes=lanes, G=G).rstrip("\n"))
+    structures = {}
+    for tag in VEHICLE_STRUCTURES:
+        n, K, pa, pb, name = _vehicle_structure(tag)
+        structures[tag] = (n, K, pa, pb, name)
+    w("")
+    w("#: tag -> (vehicle, n states, K inputs): the structures the kernels below were generated for.")
+    w("STRUCTURES = " + repr({t: (s[4], s[0], s[1]) for t, s in structures.items()}))
+    w("#: tag -> (structural non-zeros of A, of B) that the rk4 kernel multiplies (any other must be zero).")
+    w("PATTERNS = " + repr({t: (tuple(s[2]), tuple(s[3])) for t, s in structures.items()}))
+    for tag, (n, K, pa, pb, _) in structures.items():
+        gen_vehicle_exact_modal(w, tag, n, K)
+        gen_vehicle_rk4(w, tag, n, K, pa, pb)
+    return w.text()
 
 
 if __name__ == "__main__":

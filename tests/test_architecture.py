@@ -27,7 +27,8 @@ LAYERS = ["errors", "interrupts", "model", "track", "signals", "engine", "io", "
 EXEMPT = {"simulator", "simulator.__main__"}
 #: Where the heavy libraries may be imported.
 ALLOWED = {
-    "numba": {"simulator.engine._kernels", "simulator.engine._generic_kernels", "simulator.track._kernels",
+    "numba": {"simulator.engine._kernels", "simulator.engine._generic_kernels", "simulator.engine._vehicle_kernels",
+              "simulator.track._kernels",
               "simulator.signals._kernels"},
     "h5py": {m for m in ()},  # filled below: every module of simulator.io
     "matplotlib": {"simulator.plotting"},

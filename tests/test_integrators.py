@@ -182,11 +182,10 @@ def test_lane_results_bit_identical(method):
     assert np.array_equal(r.out, ref.out)
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("method", I.METHODS)
 def test_block_size_does_not_change_bits(method, tmp_path):
-    # LANES is a compile-time constant: generate kernels with 8 lanes per block
-    # (another compilation, ~20 s, hence slow) and compare with LANES = 32.
+    # LANES is a compile-time constant: generate kernels with 8 lanes per block (another compilation of the
+    # block function alone, a few seconds) and compare with LANES = 32.
     sys.path.insert(0, str(ROOT / "scripts"))
     try:
         import generate_kernels
@@ -208,10 +207,15 @@ def test_block_size_does_not_change_bits(method, tmp_path):
     sq = np.zeros((3, 64))
     m = disc.matrices
     e3 = np.empty((0, 12, 64))
-    if method == "rk4":
-        k8.rk4_chunk(x, eta, n_a, n, m["ka"], m["ca"], m["bv"], m["c"], m["d"], disc.dt, acc, e3, sq, True, False)
-    else:
-        k8.exact_chunk(x, eta, n_a, n, m["phi"], m["gw"], m["g1"], m["c"], m["dw"], m["d"], acc, e3, sq, True, False)
+    vm = np.zeros((2, 0))
+    # the block functions one by one (the parallel driver only loops over them; compiling it took ~15 s)
+    for blk in range(64 // k8.LANES):
+        if method == "rk4":
+            k8._rk4_block(np.int64(blk), x, eta, n_a, n, m["ka"], m["ca"], m["bv"], m["c_pad"], m["d_pad"], disc.dt,
+                          acc, e3, sq, vm, True, False, False, 1.0 / disc.speed)
+        else:
+            k8._exact_block(np.int64(blk), x, eta, n_a, n, m["phi"], m["gw"], m["g1"], m["c_pad"], m["dw_pad"],
+                            m["d_pad"], acc, e3, sq, vm, True, False, False, 1.0 / disc.speed)
     assert np.array_equal(acc, ref.out) and np.array_equal(x, ref.x) and np.array_equal(sq, ref.sumsq)
 
 
@@ -379,7 +383,6 @@ def test_dense_fallback(monkeypatch):
     assert I.discretise(SS, 1e-3, "rk4").form == "dense"
 
 
-@pytest.mark.slow
 def test_modal_block_size_does_not_change_bits(tmp_path):
     # As test_block_size_does_not_change_bits, for the modal exact kernel.
     sys.path.insert(0, str(ROOT / "scripts"))
@@ -402,8 +405,10 @@ def test_modal_block_size_does_not_change_bits(tmp_path):
     st = np.empty((n, 12, 64))
     sq = np.zeros((3, 64))
     m = disc.matrices
-    k8m.exact_modal_chunk(x, eta, n_a, n, m["lam"], m["gz"], m["t"], m["tinv"], m["g1"], m["ct"], m["dw"], acc, st,
-                          sq, True, True)
+    for blk in range(64 // k8m.LANES):  # the block functions (see test_block_size_does_not_change_bits)
+        k8m._exact_modal_block(np.int64(blk), x, eta, n_a, n, m["lam"], m["gz"], m["t"], m["tinv"], m["g1"],
+                               m["ct_pad"], m["dw_pad"], acc, st, sq, np.zeros((2, 0)), True, True, False,
+                               1.0 / disc.speed)
     assert np.array_equal(acc, ref.out) and np.array_equal(x, ref.x) and np.array_equal(sq, ref.sumsq)
     assert np.array_equal(st, ref.states)
 

@@ -136,3 +136,52 @@ def test_a_chunk_reads_a_vehicles_inputs_by_name():
     y = np.zeros((2, 1, 5))
     c = Chunk(range(2), 0, outputs=y, inputs={"eta_3": np.ones((2, 5))})
     assert c.input("eta_3").shape == (2, 5) and c.input("eta_9") is None
+
+
+def test_the_generated_kernels_are_the_generators():
+    # Issue 24, item 5: the checked-in kernels are what scripts/generate_kernels.py writes today, for the
+    # paper's bogie and for the built-in vehicles' structures (read from their descriptions).
+    import importlib.util
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    spec = importlib.util.spec_from_file_location("generate_kernels", root / "scripts" / "generate_kernels.py")
+    gen = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(gen)
+    assert gen.generate(32) == (root / "simulator" / "engine" / "_kernels.py").read_text()
+    assert gen.generate_vehicles(32) == (root / "simulator" / "engine" / "_vehicle_kernels.py").read_text()
+
+
+@pytest.mark.parametrize("method", ["rk4", "exact"])
+@pytest.mark.parametrize("c_yd", ["2.5e5", "0"])
+def test_generated_vehicle_kernels_equal_the_dense_one(method, c_yd):
+    # The generated kernels (modal exact map, RK4 stages on the sparse A) against the dense one-step map of
+    # any vehicle, on the same random track: the same linear maps, rounding only. Measured <= 8e-14
+    # relative over 3000 steps (the modal transform's cond ~1.5e3 times eps); 1e-11 bounds it.
+    import dataclasses
+
+    from simulator.engine.models import build_model
+
+    plan = plan_from_scenario(_coach(f"c_yd={c_yd}", f"simulation.method={method}", "simulation.outputs=all",
+                                     "simulation.duration_s=4", "simulation.realisations=2"))
+    fast = build_model(plan)
+    assert fast.kernel == ("coach_y32" if c_yd != "0" else "coach_y32_no_yaw_dampers")
+    dense = dataclasses.replace(fast, kernel="")
+    L, n = 40, 1500
+    eta = np.random.default_rng(3).standard_normal((plan.samples_per_step * n + 1 + plan.n_a, L)) * 1e-3
+    res = []
+    for model in (fast, dense):
+        x, sq, vm = np.zeros((plan.n_states, L)), np.zeros((len(plan.outputs), L)), np.zeros((2, L))
+        out, st = np.empty((n, len(plan.outputs), L)), np.empty((n, plan.n_states, L))
+        model.advance(eta, plan.n_a, x, n, out=out, states=st, sumsq=sq, vmax=vm)
+        res.append((x, sq, vm, out, st))
+    for a, b in zip(*res):
+        assert np.max(np.abs(a - b)) <= 1e-11 * np.max(np.abs(b))
+
+
+def test_a_structure_without_a_generated_kernel_runs_the_dense_one():
+    from simulator.engine.models import build_model
+
+    # the paper's bogie described as data has 12 states and 2 inputs: no generated vehicle kernel
+    plan = plan_run(y32_vehicle(Y32), V200, PSD, duration=1.0, realisations=2)
+    assert build_model(plan).kernel == ""

@@ -103,8 +103,14 @@ class VehicleLinearModel:
     samples_per_step: int
     operands: dict
 
+    #: The generated kernel's structure (:data:`simulator.engine._vehicle_kernels.STRUCTURES`), or "" (the
+    #: dense kernel of any vehicle).
+    kernel: str = ""
+
     @property
     def description(self) -> str:
+        if self.kernel:
+            return f"linear, {self.method} (the generated kernel of {self.kernel})"
         return f"linear, {self.method} (dense one-step map of any vehicle)"
 
     @classmethod
@@ -125,7 +131,9 @@ class VehicleLinearModel:
                "offs": np.array(plan.input_rows, dtype=np.int64),
                "wy": np.array([index[(w.body, "y")] for w in wheelsets], dtype=np.int64),
                "wpsi": np.array([index[(w.body, "psi")] for w in wheelsets], dtype=np.int64), "n_q": model.n_q}
-        return cls(m.name, float(plan.dt), float(plan.speed), tuple(plan.outputs), m.samples_per_step, ops)
+        ops["wyd"] = ops["wy"] + model.n_q
+        tag = _generated_operands(m.name, ss, Phi, G, ops)
+        return cls(m.name, float(plan.dt), float(plan.speed), tuple(plan.outputs), m.samples_per_step, ops, tag)
 
     def advance(self, eta, n_a, x, n_steps, *, out=None, states=None, sumsq=None, vmax=None, threads=None):
         from simulator.engine import _generic_kernels
@@ -133,6 +141,21 @@ class VehicleLinearModel:
 
         o = self.operands
         s = self.samples_per_step
+        if self.kernel:
+            from simulator.engine import _vehicle_kernels
+
+            kernel = getattr(_vehicle_kernels, f"vx_{'exact_modal' if self.method == 'exact' else 'rk4'}_{self.kernel}")
+            if self.method == "exact":
+                mats = (o["lam"], o["gz"], o["t"], o["tinv"], o["g1"], o["ct_pad"], o["dw_pad"])
+            else:
+                mats = (o["a"], o["b"], o["c_pad"], o["d_pad"], self.dt)
+
+            def call(x_k, eta_k, n_a, n_steps, out_k, st_k, sq_k, vm_k, want_out, want_states, want_vmax):
+                kernel(x_k, eta_k, o["offs"], n_steps, *mats, out_k, st_k, sq_k, vm_k, want_out, want_states,
+                       want_vmax, o["wy"], o["wyd"], o["wpsi"], 1.0 / self.speed)
+
+            return run_lanes(call, s, len(self.outputs), self.method, eta, n_a, x, n_steps, out=out, states=states,
+                             sumsq=sumsq, vmax=vmax, threads=threads, n_states=o["phi"].shape[0])
 
         def call(x_k, eta_k, n_a, n_steps, out_k, st_k, sq_k, vm_k, want_out, want_states, want_vmax):
             _generic_kernels.linear_map_chunk(x_k, eta_k, o["offs"], s, n_steps, o["phi"], o["g"], o["c"], o["d"],
@@ -141,6 +164,43 @@ class VehicleLinearModel:
 
         return run_lanes(call, s, len(self.outputs), self.method, eta, n_a, x, n_steps, out=out, states=states,
                          sumsq=sumsq, vmax=vmax, threads=threads, n_states=o["phi"].shape[0])
+
+
+def _generated_operands(method: str, ss, Phi, G, ops: dict) -> str:
+    """The generated kernel of a vehicle's structure (:mod:`simulator.engine._vehicle_kernels`) and its
+    operands, added to ``ops``; "" when none fits (the sizes differ, A or B has a non-zero outside the
+    generated pattern, or the modal transform is ill-conditioned: the dense kernel runs)."""
+    from simulator.engine import modal
+    from simulator.engine._vehicle_kernels import PATTERNS, STRUCTURES
+    from simulator.engine.methods import _padded
+
+    A, B = np.asarray(ss.A, float), np.asarray(ss.B, float)
+    n, K = B.shape
+    for tag, (_, n_t, K_t) in STRUCTURES.items():
+        if (n_t, K_t) != (n, K):
+            continue
+        if method == "exact":
+            found = modal.modal_form(A, Phi)
+            if found is None:
+                return ""
+            T, Tinv, Lam, _, _ = found
+            G0, G1 = G
+            gw = Phi @ G1 + G0
+            ops.update(lam=np.ascontiguousarray(np.stack([Lam[i, 2 * (i // 2):2 * (i // 2) + 2] for i in range(n)])),
+                       gz=np.ascontiguousarray(Tinv @ gw), t=np.ascontiguousarray(T), tinv=np.ascontiguousarray(Tinv),
+                       g1=np.ascontiguousarray(G1), ct_pad=_padded(np.ascontiguousarray(ss.C @ T)),
+                       dw_pad=_padded(np.ascontiguousarray(ss.C @ G1 + ss.D)))
+            return tag
+        pa, pb = PATTERNS[tag]
+        mask_a, mask_b = np.ones(A.shape, bool), np.ones(B.shape, bool)
+        mask_a[tuple(np.array(pa).T)] = False
+        mask_b[tuple(np.array(pb).T)] = False
+        if np.any(A[mask_a] != 0.0) or np.any(B[mask_b] != 0.0):
+            continue
+        ops.update(a=np.ascontiguousarray(A), b=np.ascontiguousarray(B), c_pad=_padded(np.ascontiguousarray(ss.C)),
+                   d_pad=_padded(np.ascontiguousarray(ss.D)))
+        return tag
+    return ""
 
 
 def build_model(plan) -> Model:

@@ -1,0 +1,1040 @@
+# GENERATED FILE - DO NOT EDIT BY HAND.
+# Written by scripts/generate_kernels.py (LANES = 32); edit the generator and re-run it.
+"""Numba kernels of the built-in vehicles' linear models (generated, see ``scripts/generate_kernels.py``).
+
+One pair per structure of :data:`STRUCTURES` (sizes and the structural non-zeros of A and B, read
+from the vehicle's description by the generator): the exact first-order-hold map in real
+block-diagonal (modal) coordinates, ``vx_exact_modal_<tag>``, and classical RK4 on the sparse A,
+``vx_rk4_<tag>``. Every sum is written out term by term (the state in registers, the lane loop
+innermost, so that it vectorises); the matrices stay runtime arguments. Layout as in
+:mod:`simulator.engine._kernels`, with K inputs each read at its own row offset ``offs[j]``
+(rk4: rows 2k, 2k + 1, 2k + 2 plus the offset; exact: rows k, k + 1). The validity maxima take
+each wheelset's lateral, lateral-rate and yaw states (``wy``, ``wyd``, ``wpsi``).
+"""
+
+import numpy as np
+from numba import njit, prange
+
+LANES = 32
+OUTPUT_GROUP = 3
+_JIT = dict(cache=True, nogil=True, fastmath={"contract"}, error_model="numpy", boundscheck=False)
+_PJIT = dict(_JIT, parallel=True)
+
+
+@njit(**_JIT)
+def _to_modal(xs, ws, tinv, g1, u):
+    """xs <- tinv (xs - g1 u) on a block's lanes (u (K, LANES)); ws is scratch."""
+    n = xs.shape[0]
+    for i in range(n):
+        for l in range(LANES):
+            ws[i, l] = xs[i, l]
+        for j in range(u.shape[0]):
+            for l in range(LANES):
+                ws[i, l] -= g1[i, j] * u[j, l]
+    for i in range(n):
+        for l in range(LANES):
+            xs[i, l] = 0.0
+        for j in range(n):
+            for l in range(LANES):
+                xs[i, l] += tinv[i, j] * ws[j, l]
+
+
+@njit(**_JIT)
+def _from_modal(out, xs, t, g1, u):
+    """out <- t xs + g1 u on a block's lanes."""
+    n = xs.shape[0]
+    for i in range(n):
+        for l in range(LANES):
+            out[i, l] = 0.0
+        for j in range(u.shape[0]):
+            for l in range(LANES):
+                out[i, l] += g1[i, j] * u[j, l]
+        for j in range(n):
+            for l in range(LANES):
+                out[i, l] += t[i, j] * xs[j, l]
+
+
+@njit(**_JIT)
+def _read_inputs(u, eta, offs, row, l0):
+    for j in range(offs.size):
+        for l in range(LANES):
+            u[j, l] = eta[row + offs[j], l0 + l]
+
+#: tag -> (vehicle, n states, K inputs): the structures the kernels below were generated for.
+STRUCTURES = {'coach_y32': ('coach-y32', 34, 4), 'coach_y32_no_yaw_dampers': ('coach-y32', 30, 4)}
+#: tag -> (structural non-zeros of A, of B) that the rk4 kernel multiplies (any other must be zero).
+PATTERNS = {'coach_y32': (((0, 15), (1, 16), (2, 17), (3, 18), (4, 19), (5, 20), (6, 21), (7, 22), (8, 23), (9, 24), (10, 25), (11, 26), (12, 27), (13, 28), (14, 29), (15, 0), (15, 2), (15, 3), (15, 5), (15, 15), (15, 17), (15, 18), (15, 20), (16, 1), (16, 3), (16, 4), (16, 5), (16, 6), (16, 16), (16, 18), (16, 20), (16, 30), (16, 31), (16, 32), (16, 33), (17, 0), (17, 2), (17, 3), (17, 5), (17, 15), (17, 17), (17, 18), (17, 20), (18, 0), (18, 1), (18, 2), (18, 3), (18, 7), (18, 9), (18, 15), (18, 16), (18, 17), (18, 18), (18, 22), (18, 24), (19, 1), (19, 4), (19, 7), (19, 8), (19, 9), (19, 10), (19, 19), (19, 22), (19, 23), (19, 24), (19, 25), (19, 30), (19, 31), (20, 0), (20, 1), (20, 2), (20, 5), (20, 11), (20, 13), (20, 15), (20, 16), (20, 17), (20, 20), (20, 26), (20, 28), (21, 1), (21, 6), (21, 11), (21, 12), (21, 13), (21, 14), (21, 21), (21, 26), (21, 27), (21, 28), (21, 29), (21, 32), (21, 33), (22, 3), (22, 4), (22, 7), (22, 8), (22, 18), (22, 19), (22, 22), (23, 4), (23, 7), (23, 8), (23, 19), (23, 23), (24, 3), (24, 4), (24, 9), (24, 10), (24, 18), (24, 19), (24, 24), (25, 4), (25, 9), (25, 10), (25, 19), (25, 25), (26, 5), (26, 6), (26, 11), (26, 12), (26, 20), (26, 21), (26, 26), (27, 6), (27, 11), (27, 12), (27, 21), (27, 27), (28, 5), (28, 6), (28, 13), (28, 14), (28, 20), (28, 21), (28, 28), (29, 6), (29, 13), (29, 14), (29, 21), (29, 29), (30, 1), (30, 4), (30, 30), (31, 1), (31, 4), (31, 31), (32, 1), (32, 6), (32, 32), (33, 1), (33, 6), (33, 33)), ((23, 0), (25, 1), (27, 2), (29, 3))), 'coach_y32_no_yaw_dampers': (((0, 15), (1, 16), (2, 17), (3, 18), (4, 19), (5, 20), (6, 21), (7, 22), (8, 23), (9, 24), (10, 25), (11, 26), (12, 27), (13, 28), (14, 29), (15, 0), (15, 2), (15, 3), (15, 5), (15, 15), (15, 17), (15, 18), (15, 20), (16, 1), (16, 3), (16, 4), (16, 5), (16, 6), (16, 16), (16, 18), (16, 20), (17, 0), (17, 2), (17, 3), (17, 5), (17, 15), (17, 17), (17, 18), (17, 20), (18, 0), (18, 1), (18, 2), (18, 3), (18, 7), (18, 9), (18, 15), (18, 16), (18, 17), (18, 18), (18, 22), (18, 24), (19, 1), (19, 4), (19, 7), (19, 8), (19, 9), (19, 10), (19, 19), (19, 22), (19, 23), (19, 24), (19, 25), (20, 0), (20, 1), (20, 2), (20, 5), (20, 11), (20, 13), (20, 15), (20, 16), (20, 17), (20, 20), (20, 26), (20, 28), (21, 1), (21, 6), (21, 11), (21, 12), (21, 13), (21, 14), (21, 21), (21, 26), (21, 27), (21, 28), (21, 29), (22, 3), (22, 4), (22, 7), (22, 8), (22, 18), (22, 19), (22, 22), (23, 4), (23, 7), (23, 8), (23, 19), (23, 23), (24, 3), (24, 4), (24, 9), (24, 10), (24, 18), (24, 19), (24, 24), (25, 4), (25, 9), (25, 10), (25, 19), (25, 25), (26, 5), (26, 6), (26, 11), (26, 12), (26, 20), (26, 21), (26, 26), (27, 6), (27, 11), (27, 12), (27, 21), (27, 27), (28, 5), (28, 6), (28, 13), (28, 14), (28, 20), (28, 21), (28, 28), (29, 6), (29, 13), (29, 14), (29, 21), (29, 29)), ((23, 0), (25, 1), (27, 2), (29, 3)))}
+
+
+@njit(**_JIT)
+def _vx_exact_modal_coach_y32_block(blk, x, eta, offs, n_steps, lam, gz, t, tinv, g1, ct, dw, out, states, sumsq, vmax, want_out, want_states, want_vmax, wy, wyd, wpsi, inv_v):
+    """One block of LANES lanes of :func:`vx_exact_modal_coach_y32`."""
+    l0 = blk * LANES
+    ny = sumsq.shape[0]
+    ng = -(-ny // 3)
+    xs = np.empty((34, LANES))
+    ws = np.empty((34, LANES))
+    u = np.empty((4, LANES))
+    ys = np.empty((ng * 3, LANES))
+    sq = np.zeros((ng * 3, LANES))
+    for i in range(34):
+        for l in range(LANES):
+            xs[i, l] = x[i, l0 + l]
+    for i in range(ny):
+        for l in range(LANES):
+            sq[i, l] = sumsq[i, l0 + l]
+    vm0 = np.zeros(LANES)
+    vm1 = np.zeros(LANES)
+    if want_vmax:
+        for l in range(LANES):
+            vm0[l] = vmax[0, l0 + l]; vm1[l] = vmax[1, l0 + l]
+    if want_states and n_steps > 0:
+        for i in range(34):
+            for l in range(LANES):
+                states[0, i, l0 + l] = xs[i, l]
+    _read_inputs(u, eta, offs, 0, l0)
+    _to_modal(xs, ws, tinv, g1, u)
+    ry0 = wy[0]; rv0 = wyd[0]; rp0 = wpsi[0]; ry1 = wy[1]; rv1 = wyd[1]; rp1 = wpsi[1]; ry2 = wy[2]; rv2 = wyd[2]; rp2 = wpsi[2]; ry3 = wy[3]; rv3 = wyd[3]; rp3 = wpsi[3]
+    for k in range(n_steps):
+        _read_inputs(u, eta, offs, k, l0)
+        if want_states and k > 0:
+            _from_modal(ws, xs, t, g1, u)
+            for i in range(34):
+                for l in range(LANES):
+                    states[k, i, l0 + l] = ws[i, l]
+        if want_vmax:
+            for l in range(LANES):
+                z0 = xs[0, l]; z1 = xs[1, l]; z2 = xs[2, l]; z3 = xs[3, l]; z4 = xs[4, l]; z5 = xs[5, l]; z6 = xs[6, l]; z7 = xs[7, l]; z8 = xs[8, l]; z9 = xs[9, l]; z10 = xs[10, l]; z11 = xs[11, l]; z12 = xs[12, l]; z13 = xs[13, l]; z14 = xs[14, l]; z15 = xs[15, l]; z16 = xs[16, l]; z17 = xs[17, l]; z18 = xs[18, l]; z19 = xs[19, l]; z20 = xs[20, l]; z21 = xs[21, l]; z22 = xs[22, l]; z23 = xs[23, l]; z24 = xs[24, l]; z25 = xs[25, l]; z26 = xs[26, l]; z27 = xs[27, l]; z28 = xs[28, l]; z29 = xs[29, l]; z30 = xs[30, l]; z31 = xs[31, l]; z32 = xs[32, l]; z33 = xs[33, l]
+                dv = abs(t[ry0, 0] * z0 + t[ry0, 1] * z1 + t[ry0, 2] * z2 + t[ry0, 3] * z3 + t[ry0, 4] * z4 + t[ry0, 5] * z5 + t[ry0, 6] * z6 + t[ry0, 7] * z7 + t[ry0, 8] * z8 + t[ry0, 9] * z9 + t[ry0, 10] * z10 + t[ry0, 11] * z11 + t[ry0, 12] * z12 + t[ry0, 13] * z13 + t[ry0, 14] * z14 + t[ry0, 15] * z15 + t[ry0, 16] * z16 + t[ry0, 17] * z17 + t[ry0, 18] * z18 + t[ry0, 19] * z19 + t[ry0, 20] * z20 + t[ry0, 21] * z21 + t[ry0, 22] * z22 + t[ry0, 23] * z23 + t[ry0, 24] * z24 + t[ry0, 25] * z25 + t[ry0, 26] * z26 + t[ry0, 27] * z27 + t[ry0, 28] * z28 + t[ry0, 29] * z29 + t[ry0, 30] * z30 + t[ry0, 31] * z31 + t[ry0, 32] * z32 + t[ry0, 33] * z33 + g1[ry0, 0] * u[0, l] + g1[ry0, 1] * u[1, l] + g1[ry0, 2] * u[2, l] + g1[ry0, 3] * u[3, l] - u[0, l])
+                vm0[l] = dv if dv > vm0[l] else vm0[l]
+                dv = abs((t[rv0, 0] * z0 + t[rv0, 1] * z1 + t[rv0, 2] * z2 + t[rv0, 3] * z3 + t[rv0, 4] * z4 + t[rv0, 5] * z5 + t[rv0, 6] * z6 + t[rv0, 7] * z7 + t[rv0, 8] * z8 + t[rv0, 9] * z9 + t[rv0, 10] * z10 + t[rv0, 11] * z11 + t[rv0, 12] * z12 + t[rv0, 13] * z13 + t[rv0, 14] * z14 + t[rv0, 15] * z15 + t[rv0, 16] * z16 + t[rv0, 17] * z17 + t[rv0, 18] * z18 + t[rv0, 19] * z19 + t[rv0, 20] * z20 + t[rv0, 21] * z21 + t[rv0, 22] * z22 + t[rv0, 23] * z23 + t[rv0, 24] * z24 + t[rv0, 25] * z25 + t[rv0, 26] * z26 + t[rv0, 27] * z27 + t[rv0, 28] * z28 + t[rv0, 29] * z29 + t[rv0, 30] * z30 + t[rv0, 31] * z31 + t[rv0, 32] * z32 + t[rv0, 33] * z33 + g1[rv0, 0] * u[0, l] + g1[rv0, 1] * u[1, l] + g1[rv0, 2] * u[2, l] + g1[rv0, 3] * u[3, l]) * inv_v - (t[rp0, 0] * z0 + t[rp0, 1] * z1 + t[rp0, 2] * z2 + t[rp0, 3] * z3 + t[rp0, 4] * z4 + t[rp0, 5] * z5 + t[rp0, 6] * z6 + t[rp0, 7] * z7 + t[rp0, 8] * z8 + t[rp0, 9] * z9 + t[rp0, 10] * z10 + t[rp0, 11] * z11 + t[rp0, 12] * z12 + t[rp0, 13] * z13 + t[rp0, 14] * z14 + t[rp0, 15] * z15 + t[rp0, 16] * z16 + t[rp0, 17] * z17 + t[rp0, 18] * z18 + t[rp0, 19] * z19 + t[rp0, 20] * z20 + t[rp0, 21] * z21 + t[rp0, 22] * z22 + t[rp0, 23] * z23 + t[rp0, 24] * z24 + t[rp0, 25] * z25 + t[rp0, 26] * z26 + t[rp0, 27] * z27 + t[rp0, 28] * z28 + t[rp0, 29] * z29 + t[rp0, 30] * z30 + t[rp0, 31] * z31 + t[rp0, 32] * z32 + t[rp0, 33] * z33 + g1[rp0, 0] * u[0, l] + g1[rp0, 1] * u[1, l] + g1[rp0, 2] * u[2, l] + g1[rp0, 3] * u[3, l]))
+                vm1[l] = dv if dv > vm1[l] else vm1[l]
+                dv = abs(t[ry1, 0] * z0 + t[ry1, 1] * z1 + t[ry1, 2] * z2 + t[ry1, 3] * z3 + t[ry1, 4] * z4 + t[ry1, 5] * z5 + t[ry1, 6] * z6 + t[ry1, 7] * z7 + t[ry1, 8] * z8 + t[ry1, 9] * z9 + t[ry1, 10] * z10 + t[ry1, 11] * z11 + t[ry1, 12] * z12 + t[ry1, 13] * z13 + t[ry1, 14] * z14 + t[ry1, 15] * z15 + t[ry1, 16] * z16 + t[ry1, 17] * z17 + t[ry1, 18] * z18 + t[ry1, 19] * z19 + t[ry1, 20] * z20 + t[ry1, 21] * z21 + t[ry1, 22] * z22 + t[ry1, 23] * z23 + t[ry1, 24] * z24 + t[ry1, 25] * z25 + t[ry1, 26] * z26 + t[ry1, 27] * z27 + t[ry1, 28] * z28 + t[ry1, 29] * z29 + t[ry1, 30] * z30 + t[ry1, 31] * z31 + t[ry1, 32] * z32 + t[ry1, 33] * z33 + g1[ry1, 0] * u[0, l] + g1[ry1, 1] * u[1, l] + g1[ry1, 2] * u[2, l] + g1[ry1, 3] * u[3, l] - u[1, l])
+                vm0[l] = dv if dv > vm0[l] else vm0[l]
+                dv = abs((t[rv1, 0] * z0 + t[rv1, 1] * z1 + t[rv1, 2] * z2 + t[rv1, 3] * z3 + t[rv1, 4] * z4 + t[rv1, 5] * z5 + t[rv1, 6] * z6 + t[rv1, 7] * z7 + t[rv1, 8] * z8 + t[rv1, 9] * z9 + t[rv1, 10] * z10 + t[rv1, 11] * z11 + t[rv1, 12] * z12 + t[rv1, 13] * z13 + t[rv1, 14] * z14 + t[rv1, 15] * z15 + t[rv1, 16] * z16 + t[rv1, 17] * z17 + t[rv1, 18] * z18 + t[rv1, 19] * z19 + t[rv1, 20] * z20 + t[rv1, 21] * z21 + t[rv1, 22] * z22 + t[rv1, 23] * z23 + t[rv1, 24] * z24 + t[rv1, 25] * z25 + t[rv1, 26] * z26 + t[rv1, 27] * z27 + t[rv1, 28] * z28 + t[rv1, 29] * z29 + t[rv1, 30] * z30 + t[rv1, 31] * z31 + t[rv1, 32] * z32 + t[rv1, 33] * z33 + g1[rv1, 0] * u[0, l] + g1[rv1, 1] * u[1, l] + g1[rv1, 2] * u[2, l] + g1[rv1, 3] * u[3, l]) * inv_v - (t[rp1, 0] * z0 + t[rp1, 1] * z1 + t[rp1, 2] * z2 + t[rp1, 3] * z3 + t[rp1, 4] * z4 + t[rp1, 5] * z5 + t[rp1, 6] * z6 + t[rp1, 7] * z7 + t[rp1, 8] * z8 + t[rp1, 9] * z9 + t[rp1, 10] * z10 + t[rp1, 11] * z11 + t[rp1, 12] * z12 + t[rp1, 13] * z13 + t[rp1, 14] * z14 + t[rp1, 15] * z15 + t[rp1, 16] * z16 + t[rp1, 17] * z17 + t[rp1, 18] * z18 + t[rp1, 19] * z19 + t[rp1, 20] * z20 + t[rp1, 21] * z21 + t[rp1, 22] * z22 + t[rp1, 23] * z23 + t[rp1, 24] * z24 + t[rp1, 25] * z25 + t[rp1, 26] * z26 + t[rp1, 27] * z27 + t[rp1, 28] * z28 + t[rp1, 29] * z29 + t[rp1, 30] * z30 + t[rp1, 31] * z31 + t[rp1, 32] * z32 + t[rp1, 33] * z33 + g1[rp1, 0] * u[0, l] + g1[rp1, 1] * u[1, l] + g1[rp1, 2] * u[2, l] + g1[rp1, 3] * u[3, l]))
+                vm1[l] = dv if dv > vm1[l] else vm1[l]
+                dv = abs(t[ry2, 0] * z0 + t[ry2, 1] * z1 + t[ry2, 2] * z2 + t[ry2, 3] * z3 + t[ry2, 4] * z4 + t[ry2, 5] * z5 + t[ry2, 6] * z6 + t[ry2, 7] * z7 + t[ry2, 8] * z8 + t[ry2, 9] * z9 + t[ry2, 10] * z10 + t[ry2, 11] * z11 + t[ry2, 12] * z12 + t[ry2, 13] * z13 + t[ry2, 14] * z14 + t[ry2, 15] * z15 + t[ry2, 16] * z16 + t[ry2, 17] * z17 + t[ry2, 18] * z18 + t[ry2, 19] * z19 + t[ry2, 20] * z20 + t[ry2, 21] * z21 + t[ry2, 22] * z22 + t[ry2, 23] * z23 + t[ry2, 24] * z24 + t[ry2, 25] * z25 + t[ry2, 26] * z26 + t[ry2, 27] * z27 + t[ry2, 28] * z28 + t[ry2, 29] * z29 + t[ry2, 30] * z30 + t[ry2, 31] * z31 + t[ry2, 32] * z32 + t[ry2, 33] * z33 + g1[ry2, 0] * u[0, l] + g1[ry2, 1] * u[1, l] + g1[ry2, 2] * u[2, l] + g1[ry2, 3] * u[3, l] - u[2, l])
+                vm0[l] = dv if dv > vm0[l] else vm0[l]
+                dv = abs((t[rv2, 0] * z0 + t[rv2, 1] * z1 + t[rv2, 2] * z2 + t[rv2, 3] * z3 + t[rv2, 4] * z4 + t[rv2, 5] * z5 + t[rv2, 6] * z6 + t[rv2, 7] * z7 + t[rv2, 8] * z8 + t[rv2, 9] * z9 + t[rv2, 10] * z10 + t[rv2, 11] * z11 + t[rv2, 12] * z12 + t[rv2, 13] * z13 + t[rv2, 14] * z14 + t[rv2, 15] * z15 + t[rv2, 16] * z16 + t[rv2, 17] * z17 + t[rv2, 18] * z18 + t[rv2, 19] * z19 + t[rv2, 20] * z20 + t[rv2, 21] * z21 + t[rv2, 22] * z22 + t[rv2, 23] * z23 + t[rv2, 24] * z24 + t[rv2, 25] * z25 + t[rv2, 26] * z26 + t[rv2, 27] * z27 + t[rv2, 28] * z28 + t[rv2, 29] * z29 + t[rv2, 30] * z30 + t[rv2, 31] * z31 + t[rv2, 32] * z32 + t[rv2, 33] * z33 + g1[rv2, 0] * u[0, l] + g1[rv2, 1] * u[1, l] + g1[rv2, 2] * u[2, l] + g1[rv2, 3] * u[3, l]) * inv_v - (t[rp2, 0] * z0 + t[rp2, 1] * z1 + t[rp2, 2] * z2 + t[rp2, 3] * z3 + t[rp2, 4] * z4 + t[rp2, 5] * z5 + t[rp2, 6] * z6 + t[rp2, 7] * z7 + t[rp2, 8] * z8 + t[rp2, 9] * z9 + t[rp2, 10] * z10 + t[rp2, 11] * z11 + t[rp2, 12] * z12 + t[rp2, 13] * z13 + t[rp2, 14] * z14 + t[rp2, 15] * z15 + t[rp2, 16] * z16 + t[rp2, 17] * z17 + t[rp2, 18] * z18 + t[rp2, 19] * z19 + t[rp2, 20] * z20 + t[rp2, 21] * z21 + t[rp2, 22] * z22 + t[rp2, 23] * z23 + t[rp2, 24] * z24 + t[rp2, 25] * z25 + t[rp2, 26] * z26 + t[rp2, 27] * z27 + t[rp2, 28] * z28 + t[rp2, 29] * z29 + t[rp2, 30] * z30 + t[rp2, 31] * z31 + t[rp2, 32] * z32 + t[rp2, 33] * z33 + g1[rp2, 0] * u[0, l] + g1[rp2, 1] * u[1, l] + g1[rp2, 2] * u[2, l] + g1[rp2, 3] * u[3, l]))
+                vm1[l] = dv if dv > vm1[l] else vm1[l]
+                dv = abs(t[ry3, 0] * z0 + t[ry3, 1] * z1 + t[ry3, 2] * z2 + t[ry3, 3] * z3 + t[ry3, 4] * z4 + t[ry3, 5] * z5 + t[ry3, 6] * z6 + t[ry3, 7] * z7 + t[ry3, 8] * z8 + t[ry3, 9] * z9 + t[ry3, 10] * z10 + t[ry3, 11] * z11 + t[ry3, 12] * z12 + t[ry3, 13] * z13 + t[ry3, 14] * z14 + t[ry3, 15] * z15 + t[ry3, 16] * z16 + t[ry3, 17] * z17 + t[ry3, 18] * z18 + t[ry3, 19] * z19 + t[ry3, 20] * z20 + t[ry3, 21] * z21 + t[ry3, 22] * z22 + t[ry3, 23] * z23 + t[ry3, 24] * z24 + t[ry3, 25] * z25 + t[ry3, 26] * z26 + t[ry3, 27] * z27 + t[ry3, 28] * z28 + t[ry3, 29] * z29 + t[ry3, 30] * z30 + t[ry3, 31] * z31 + t[ry3, 32] * z32 + t[ry3, 33] * z33 + g1[ry3, 0] * u[0, l] + g1[ry3, 1] * u[1, l] + g1[ry3, 2] * u[2, l] + g1[ry3, 3] * u[3, l] - u[3, l])
+                vm0[l] = dv if dv > vm0[l] else vm0[l]
+                dv = abs((t[rv3, 0] * z0 + t[rv3, 1] * z1 + t[rv3, 2] * z2 + t[rv3, 3] * z3 + t[rv3, 4] * z4 + t[rv3, 5] * z5 + t[rv3, 6] * z6 + t[rv3, 7] * z7 + t[rv3, 8] * z8 + t[rv3, 9] * z9 + t[rv3, 10] * z10 + t[rv3, 11] * z11 + t[rv3, 12] * z12 + t[rv3, 13] * z13 + t[rv3, 14] * z14 + t[rv3, 15] * z15 + t[rv3, 16] * z16 + t[rv3, 17] * z17 + t[rv3, 18] * z18 + t[rv3, 19] * z19 + t[rv3, 20] * z20 + t[rv3, 21] * z21 + t[rv3, 22] * z22 + t[rv3, 23] * z23 + t[rv3, 24] * z24 + t[rv3, 25] * z25 + t[rv3, 26] * z26 + t[rv3, 27] * z27 + t[rv3, 28] * z28 + t[rv3, 29] * z29 + t[rv3, 30] * z30 + t[rv3, 31] * z31 + t[rv3, 32] * z32 + t[rv3, 33] * z33 + g1[rv3, 0] * u[0, l] + g1[rv3, 1] * u[1, l] + g1[rv3, 2] * u[2, l] + g1[rv3, 3] * u[3, l]) * inv_v - (t[rp3, 0] * z0 + t[rp3, 1] * z1 + t[rp3, 2] * z2 + t[rp3, 3] * z3 + t[rp3, 4] * z4 + t[rp3, 5] * z5 + t[rp3, 6] * z6 + t[rp3, 7] * z7 + t[rp3, 8] * z8 + t[rp3, 9] * z9 + t[rp3, 10] * z10 + t[rp3, 11] * z11 + t[rp3, 12] * z12 + t[rp3, 13] * z13 + t[rp3, 14] * z14 + t[rp3, 15] * z15 + t[rp3, 16] * z16 + t[rp3, 17] * z17 + t[rp3, 18] * z18 + t[rp3, 19] * z19 + t[rp3, 20] * z20 + t[rp3, 21] * z21 + t[rp3, 22] * z22 + t[rp3, 23] * z23 + t[rp3, 24] * z24 + t[rp3, 25] * z25 + t[rp3, 26] * z26 + t[rp3, 27] * z27 + t[rp3, 28] * z28 + t[rp3, 29] * z29 + t[rp3, 30] * z30 + t[rp3, 31] * z31 + t[rp3, 32] * z32 + t[rp3, 33] * z33 + g1[rp3, 0] * u[0, l] + g1[rp3, 1] * u[1, l] + g1[rp3, 2] * u[2, l] + g1[rp3, 3] * u[3, l]))
+                vm1[l] = dv if dv > vm1[l] else vm1[l]
+        for g in range(ng):
+            r0 = 3 * g
+            for l in range(LANES):
+                v0 = xs[0, l]; v1 = xs[1, l]; v2 = xs[2, l]; v3 = xs[3, l]; v4 = xs[4, l]; v5 = xs[5, l]; v6 = xs[6, l]; v7 = xs[7, l]; v8 = xs[8, l]; v9 = xs[9, l]; v10 = xs[10, l]; v11 = xs[11, l]; v12 = xs[12, l]; v13 = xs[13, l]; v14 = xs[14, l]; v15 = xs[15, l]; v16 = xs[16, l]; v17 = xs[17, l]; v18 = xs[18, l]; v19 = xs[19, l]; v20 = xs[20, l]; v21 = xs[21, l]; v22 = xs[22, l]; v23 = xs[23, l]; v24 = xs[24, l]; v25 = xs[25, l]; v26 = xs[26, l]; v27 = xs[27, l]; v28 = xs[28, l]; v29 = xs[29, l]; v30 = xs[30, l]; v31 = xs[31, l]; v32 = xs[32, l]; v33 = xs[33, l]
+                w0 = u[0, l]; w1 = u[1, l]; w2 = u[2, l]; w3 = u[3, l]
+                o0 = ct[r0 + 0, 0] * v0 + ct[r0 + 0, 1] * v1 + ct[r0 + 0, 2] * v2 + ct[r0 + 0, 3] * v3 + ct[r0 + 0, 4] * v4 + ct[r0 + 0, 5] * v5 + ct[r0 + 0, 6] * v6 + ct[r0 + 0, 7] * v7 + ct[r0 + 0, 8] * v8 + ct[r0 + 0, 9] * v9 + ct[r0 + 0, 10] * v10 + ct[r0 + 0, 11] * v11 + ct[r0 + 0, 12] * v12 + ct[r0 + 0, 13] * v13 + ct[r0 + 0, 14] * v14 + ct[r0 + 0, 15] * v15 + ct[r0 + 0, 16] * v16 + ct[r0 + 0, 17] * v17 + ct[r0 + 0, 18] * v18 + ct[r0 + 0, 19] * v19 + ct[r0 + 0, 20] * v20 + ct[r0 + 0, 21] * v21 + ct[r0 + 0, 22] * v22 + ct[r0 + 0, 23] * v23 + ct[r0 + 0, 24] * v24 + ct[r0 + 0, 25] * v25 + ct[r0 + 0, 26] * v26 + ct[r0 + 0, 27] * v27 + ct[r0 + 0, 28] * v28 + ct[r0 + 0, 29] * v29 + ct[r0 + 0, 30] * v30 + ct[r0 + 0, 31] * v31 + ct[r0 + 0, 32] * v32 + ct[r0 + 0, 33] * v33 + dw[r0 + 0, 0] * w0 + dw[r0 + 0, 1] * w1 + dw[r0 + 0, 2] * w2 + dw[r0 + 0, 3] * w3
+                o1 = ct[r0 + 1, 0] * v0 + ct[r0 + 1, 1] * v1 + ct[r0 + 1, 2] * v2 + ct[r0 + 1, 3] * v3 + ct[r0 + 1, 4] * v4 + ct[r0 + 1, 5] * v5 + ct[r0 + 1, 6] * v6 + ct[r0 + 1, 7] * v7 + ct[r0 + 1, 8] * v8 + ct[r0 + 1, 9] * v9 + ct[r0 + 1, 10] * v10 + ct[r0 + 1, 11] * v11 + ct[r0 + 1, 12] * v12 + ct[r0 + 1, 13] * v13 + ct[r0 + 1, 14] * v14 + ct[r0 + 1, 15] * v15 + ct[r0 + 1, 16] * v16 + ct[r0 + 1, 17] * v17 + ct[r0 + 1, 18] * v18 + ct[r0 + 1, 19] * v19 + ct[r0 + 1, 20] * v20 + ct[r0 + 1, 21] * v21 + ct[r0 + 1, 22] * v22 + ct[r0 + 1, 23] * v23 + ct[r0 + 1, 24] * v24 + ct[r0 + 1, 25] * v25 + ct[r0 + 1, 26] * v26 + ct[r0 + 1, 27] * v27 + ct[r0 + 1, 28] * v28 + ct[r0 + 1, 29] * v29 + ct[r0 + 1, 30] * v30 + ct[r0 + 1, 31] * v31 + ct[r0 + 1, 32] * v32 + ct[r0 + 1, 33] * v33 + dw[r0 + 1, 0] * w0 + dw[r0 + 1, 1] * w1 + dw[r0 + 1, 2] * w2 + dw[r0 + 1, 3] * w3
+                o2 = ct[r0 + 2, 0] * v0 + ct[r0 + 2, 1] * v1 + ct[r0 + 2, 2] * v2 + ct[r0 + 2, 3] * v3 + ct[r0 + 2, 4] * v4 + ct[r0 + 2, 5] * v5 + ct[r0 + 2, 6] * v6 + ct[r0 + 2, 7] * v7 + ct[r0 + 2, 8] * v8 + ct[r0 + 2, 9] * v9 + ct[r0 + 2, 10] * v10 + ct[r0 + 2, 11] * v11 + ct[r0 + 2, 12] * v12 + ct[r0 + 2, 13] * v13 + ct[r0 + 2, 14] * v14 + ct[r0 + 2, 15] * v15 + ct[r0 + 2, 16] * v16 + ct[r0 + 2, 17] * v17 + ct[r0 + 2, 18] * v18 + ct[r0 + 2, 19] * v19 + ct[r0 + 2, 20] * v20 + ct[r0 + 2, 21] * v21 + ct[r0 + 2, 22] * v22 + ct[r0 + 2, 23] * v23 + ct[r0 + 2, 24] * v24 + ct[r0 + 2, 25] * v25 + ct[r0 + 2, 26] * v26 + ct[r0 + 2, 27] * v27 + ct[r0 + 2, 28] * v28 + ct[r0 + 2, 29] * v29 + ct[r0 + 2, 30] * v30 + ct[r0 + 2, 31] * v31 + ct[r0 + 2, 32] * v32 + ct[r0 + 2, 33] * v33 + dw[r0 + 2, 0] * w0 + dw[r0 + 2, 1] * w1 + dw[r0 + 2, 2] * w2 + dw[r0 + 2, 3] * w3
+                ys[r0 + 0, l] = o0
+                sq[r0 + 0, l] += o0 * o0
+                ys[r0 + 1, l] = o1
+                sq[r0 + 1, l] += o1 * o1
+                ys[r0 + 2, l] = o2
+                sq[r0 + 2, l] += o2 * o2
+        for l in range(LANES):
+            z0 = xs[0, l]; z1 = xs[1, l]; z2 = xs[2, l]; z3 = xs[3, l]; z4 = xs[4, l]; z5 = xs[5, l]; z6 = xs[6, l]; z7 = xs[7, l]; z8 = xs[8, l]; z9 = xs[9, l]; z10 = xs[10, l]; z11 = xs[11, l]; z12 = xs[12, l]; z13 = xs[13, l]; z14 = xs[14, l]; z15 = xs[15, l]; z16 = xs[16, l]; z17 = xs[17, l]; z18 = xs[18, l]; z19 = xs[19, l]; z20 = xs[20, l]; z21 = xs[21, l]; z22 = xs[22, l]; z23 = xs[23, l]; z24 = xs[24, l]; z25 = xs[25, l]; z26 = xs[26, l]; z27 = xs[27, l]; z28 = xs[28, l]; z29 = xs[29, l]; z30 = xs[30, l]; z31 = xs[31, l]; z32 = xs[32, l]; z33 = xs[33, l]
+            w0 = u[0, l]; w1 = u[1, l]; w2 = u[2, l]; w3 = u[3, l]
+            xs[0, l] = lam[0, 0] * z0 + lam[0, 1] * z1 + gz[0, 0] * w0 + gz[0, 1] * w1 + gz[0, 2] * w2 + gz[0, 3] * w3
+            xs[1, l] = lam[1, 0] * z0 + lam[1, 1] * z1 + gz[1, 0] * w0 + gz[1, 1] * w1 + gz[1, 2] * w2 + gz[1, 3] * w3
+            xs[2, l] = lam[2, 0] * z2 + lam[2, 1] * z3 + gz[2, 0] * w0 + gz[2, 1] * w1 + gz[2, 2] * w2 + gz[2, 3] * w3
+            xs[3, l] = lam[3, 0] * z2 + lam[3, 1] * z3 + gz[3, 0] * w0 + gz[3, 1] * w1 + gz[3, 2] * w2 + gz[3, 3] * w3
+            xs[4, l] = lam[4, 0] * z4 + lam[4, 1] * z5 + gz[4, 0] * w0 + gz[4, 1] * w1 + gz[4, 2] * w2 + gz[4, 3] * w3
+            xs[5, l] = lam[5, 0] * z4 + lam[5, 1] * z5 + gz[5, 0] * w0 + gz[5, 1] * w1 + gz[5, 2] * w2 + gz[5, 3] * w3
+            xs[6, l] = lam[6, 0] * z6 + lam[6, 1] * z7 + gz[6, 0] * w0 + gz[6, 1] * w1 + gz[6, 2] * w2 + gz[6, 3] * w3
+            xs[7, l] = lam[7, 0] * z6 + lam[7, 1] * z7 + gz[7, 0] * w0 + gz[7, 1] * w1 + gz[7, 2] * w2 + gz[7, 3] * w3
+            xs[8, l] = lam[8, 0] * z8 + lam[8, 1] * z9 + gz[8, 0] * w0 + gz[8, 1] * w1 + gz[8, 2] * w2 + gz[8, 3] * w3
+            xs[9, l] = lam[9, 0] * z8 + lam[9, 1] * z9 + gz[9, 0] * w0 + gz[9, 1] * w1 + gz[9, 2] * w2 + gz[9, 3] * w3
+            xs[10, l] = lam[10, 0] * z10 + lam[10, 1] * z11 + gz[10, 0] * w0 + gz[10, 1] * w1 + gz[10, 2] * w2 + gz[10, 3] * w3
+            xs[11, l] = lam[11, 0] * z10 + lam[11, 1] * z11 + gz[11, 0] * w0 + gz[11, 1] * w1 + gz[11, 2] * w2 + gz[11, 3] * w3
+            xs[12, l] = lam[12, 0] * z12 + lam[12, 1] * z13 + gz[12, 0] * w0 + gz[12, 1] * w1 + gz[12, 2] * w2 + gz[12, 3] * w3
+            xs[13, l] = lam[13, 0] * z12 + lam[13, 1] * z13 + gz[13, 0] * w0 + gz[13, 1] * w1 + gz[13, 2] * w2 + gz[13, 3] * w3
+            xs[14, l] = lam[14, 0] * z14 + lam[14, 1] * z15 + gz[14, 0] * w0 + gz[14, 1] * w1 + gz[14, 2] * w2 + gz[14, 3] * w3
+            xs[15, l] = lam[15, 0] * z14 + lam[15, 1] * z15 + gz[15, 0] * w0 + gz[15, 1] * w1 + gz[15, 2] * w2 + gz[15, 3] * w3
+            xs[16, l] = lam[16, 0] * z16 + lam[16, 1] * z17 + gz[16, 0] * w0 + gz[16, 1] * w1 + gz[16, 2] * w2 + gz[16, 3] * w3
+            xs[17, l] = lam[17, 0] * z16 + lam[17, 1] * z17 + gz[17, 0] * w0 + gz[17, 1] * w1 + gz[17, 2] * w2 + gz[17, 3] * w3
+            xs[18, l] = lam[18, 0] * z18 + lam[18, 1] * z19 + gz[18, 0] * w0 + gz[18, 1] * w1 + gz[18, 2] * w2 + gz[18, 3] * w3
+            xs[19, l] = lam[19, 0] * z18 + lam[19, 1] * z19 + gz[19, 0] * w0 + gz[19, 1] * w1 + gz[19, 2] * w2 + gz[19, 3] * w3
+            xs[20, l] = lam[20, 0] * z20 + lam[20, 1] * z21 + gz[20, 0] * w0 + gz[20, 1] * w1 + gz[20, 2] * w2 + gz[20, 3] * w3
+            xs[21, l] = lam[21, 0] * z20 + lam[21, 1] * z21 + gz[21, 0] * w0 + gz[21, 1] * w1 + gz[21, 2] * w2 + gz[21, 3] * w3
+            xs[22, l] = lam[22, 0] * z22 + lam[22, 1] * z23 + gz[22, 0] * w0 + gz[22, 1] * w1 + gz[22, 2] * w2 + gz[22, 3] * w3
+            xs[23, l] = lam[23, 0] * z22 + lam[23, 1] * z23 + gz[23, 0] * w0 + gz[23, 1] * w1 + gz[23, 2] * w2 + gz[23, 3] * w3
+            xs[24, l] = lam[24, 0] * z24 + lam[24, 1] * z25 + gz[24, 0] * w0 + gz[24, 1] * w1 + gz[24, 2] * w2 + gz[24, 3] * w3
+            xs[25, l] = lam[25, 0] * z24 + lam[25, 1] * z25 + gz[25, 0] * w0 + gz[25, 1] * w1 + gz[25, 2] * w2 + gz[25, 3] * w3
+            xs[26, l] = lam[26, 0] * z26 + lam[26, 1] * z27 + gz[26, 0] * w0 + gz[26, 1] * w1 + gz[26, 2] * w2 + gz[26, 3] * w3
+            xs[27, l] = lam[27, 0] * z26 + lam[27, 1] * z27 + gz[27, 0] * w0 + gz[27, 1] * w1 + gz[27, 2] * w2 + gz[27, 3] * w3
+            xs[28, l] = lam[28, 0] * z28 + lam[28, 1] * z29 + gz[28, 0] * w0 + gz[28, 1] * w1 + gz[28, 2] * w2 + gz[28, 3] * w3
+            xs[29, l] = lam[29, 0] * z28 + lam[29, 1] * z29 + gz[29, 0] * w0 + gz[29, 1] * w1 + gz[29, 2] * w2 + gz[29, 3] * w3
+            xs[30, l] = lam[30, 0] * z30 + lam[30, 1] * z31 + gz[30, 0] * w0 + gz[30, 1] * w1 + gz[30, 2] * w2 + gz[30, 3] * w3
+            xs[31, l] = lam[31, 0] * z30 + lam[31, 1] * z31 + gz[31, 0] * w0 + gz[31, 1] * w1 + gz[31, 2] * w2 + gz[31, 3] * w3
+            xs[32, l] = lam[32, 0] * z32 + lam[32, 1] * z33 + gz[32, 0] * w0 + gz[32, 1] * w1 + gz[32, 2] * w2 + gz[32, 3] * w3
+            xs[33, l] = lam[33, 0] * z32 + lam[33, 1] * z33 + gz[33, 0] * w0 + gz[33, 1] * w1 + gz[33, 2] * w2 + gz[33, 3] * w3
+        if want_out:
+            for i in range(ny):
+                for l in range(LANES):
+                    out[k, i, l0 + l] = ys[i, l]
+    _read_inputs(u, eta, offs, n_steps, l0)
+    _from_modal(ws, xs, t, g1, u)
+    for i in range(34):
+        for l in range(LANES):
+            xs[i, l] = ws[i, l]
+    if want_vmax:
+        for l in range(LANES):
+            vmax[0, l0 + l] = vm0[l]; vmax[1, l0 + l] = vm1[l]
+    for i in range(34):
+        for l in range(LANES):
+            x[i, l0 + l] = xs[i, l]
+    for i in range(ny):
+        for l in range(LANES):
+            sumsq[i, l0 + l] = sq[i, l]
+
+
+@njit(**_PJIT)
+def vx_exact_modal_coach_y32(x, eta, offs, n_steps, lam, gz, t, tinv, g1, ct, dw, out, states, sumsq, vmax, want_out, want_states, want_vmax, wy, wyd, wpsi, inv_v):
+    """Exact (first-order-hold) steps of a vehicle of 34 states and 4 inputs in modal coordinates.
+
+    w = x - g1 u = t z, z+ = lam z + gz u_k (lam (34, 2): row i of the 2x2 block of i), y = ct z + dw u_k,
+    u_k[j] = eta[k + offs[j]]; ct, dw padded to a multiple of 3 rows. As
+    :func:`simulator.engine._kernels.exact_modal_chunk` for K inputs.
+    """
+    for blk in prange(x.shape[1] // LANES):
+        _vx_exact_modal_coach_y32_block(np.int64(blk), x, eta, offs, n_steps, lam, gz, t, tinv, g1, ct, dw, out, states, sumsq, vmax, want_out, want_states, want_vmax, wy, wyd, wpsi, inv_v)
+
+
+@njit(**_JIT)
+def _vx_rk4_coach_y32_block(blk, x, eta, offs, n_steps, a, b, c, d, dt, out, states, sumsq, vmax, want_out, want_states, want_vmax, wy, wyd, wpsi, inv_v):
+    """One block of LANES lanes of :func:`vx_rk4_coach_y32`."""
+    l0 = blk * LANES
+    ny = sumsq.shape[0]
+    ng = -(-ny // 3)
+    xs = np.empty((34, LANES))
+    ws = np.empty((34, LANES))
+    u = np.empty((4, LANES))
+    ys = np.empty((ng * 3, LANES))
+    sq = np.zeros((ng * 3, LANES))
+    for i in range(34):
+        for l in range(LANES):
+            xs[i, l] = x[i, l0 + l]
+    for i in range(ny):
+        for l in range(LANES):
+            sq[i, l] = sumsq[i, l0 + l]
+    vm0 = np.zeros(LANES)
+    vm1 = np.zeros(LANES)
+    if want_vmax:
+        for l in range(LANES):
+            vm0[l] = vmax[0, l0 + l]; vm1[l] = vmax[1, l0 + l]
+    uh = np.empty((4, LANES))
+    u1 = np.empty((4, LANES))
+    h = dt; h2 = 0.5 * dt; h6 = dt / 6.0
+    ry0 = wy[0]; rv0 = wyd[0]; rp0 = wpsi[0]; ry1 = wy[1]; rv1 = wyd[1]; rp1 = wpsi[1]; ry2 = wy[2]; rv2 = wyd[2]; rp2 = wpsi[2]; ry3 = wy[3]; rv3 = wyd[3]; rp3 = wpsi[3]
+    for k in range(n_steps):
+        _read_inputs(u, eta, offs, 2 * k, l0)
+        _read_inputs(uh, eta, offs, 2 * k + 1, l0)
+        _read_inputs(u1, eta, offs, 2 * k + 2, l0)
+        if want_states:
+            for i in range(34):
+                for l in range(LANES):
+                    states[k, i, l0 + l] = xs[i, l]
+        if want_vmax:
+            for l in range(LANES):
+                dv = abs(xs[ry0, l] - u[0, l])
+                vm0[l] = dv if dv > vm0[l] else vm0[l]
+                dv = abs((xs[rv0, l]) * inv_v - (xs[rp0, l]))
+                vm1[l] = dv if dv > vm1[l] else vm1[l]
+                dv = abs(xs[ry1, l] - u[1, l])
+                vm0[l] = dv if dv > vm0[l] else vm0[l]
+                dv = abs((xs[rv1, l]) * inv_v - (xs[rp1, l]))
+                vm1[l] = dv if dv > vm1[l] else vm1[l]
+                dv = abs(xs[ry2, l] - u[2, l])
+                vm0[l] = dv if dv > vm0[l] else vm0[l]
+                dv = abs((xs[rv2, l]) * inv_v - (xs[rp2, l]))
+                vm1[l] = dv if dv > vm1[l] else vm1[l]
+                dv = abs(xs[ry3, l] - u[3, l])
+                vm0[l] = dv if dv > vm0[l] else vm0[l]
+                dv = abs((xs[rv3, l]) * inv_v - (xs[rp3, l]))
+                vm1[l] = dv if dv > vm1[l] else vm1[l]
+        for g in range(ng):
+            r0 = 3 * g
+            for l in range(LANES):
+                v0 = xs[0, l]; v1 = xs[1, l]; v2 = xs[2, l]; v3 = xs[3, l]; v4 = xs[4, l]; v5 = xs[5, l]; v6 = xs[6, l]; v7 = xs[7, l]; v8 = xs[8, l]; v9 = xs[9, l]; v10 = xs[10, l]; v11 = xs[11, l]; v12 = xs[12, l]; v13 = xs[13, l]; v14 = xs[14, l]; v15 = xs[15, l]; v16 = xs[16, l]; v17 = xs[17, l]; v18 = xs[18, l]; v19 = xs[19, l]; v20 = xs[20, l]; v21 = xs[21, l]; v22 = xs[22, l]; v23 = xs[23, l]; v24 = xs[24, l]; v25 = xs[25, l]; v26 = xs[26, l]; v27 = xs[27, l]; v28 = xs[28, l]; v29 = xs[29, l]; v30 = xs[30, l]; v31 = xs[31, l]; v32 = xs[32, l]; v33 = xs[33, l]
+                w0 = u[0, l]; w1 = u[1, l]; w2 = u[2, l]; w3 = u[3, l]
+                o0 = c[r0 + 0, 0] * v0 + c[r0 + 0, 1] * v1 + c[r0 + 0, 2] * v2 + c[r0 + 0, 3] * v3 + c[r0 + 0, 4] * v4 + c[r0 + 0, 5] * v5 + c[r0 + 0, 6] * v6 + c[r0 + 0, 7] * v7 + c[r0 + 0, 8] * v8 + c[r0 + 0, 9] * v9 + c[r0 + 0, 10] * v10 + c[r0 + 0, 11] * v11 + c[r0 + 0, 12] * v12 + c[r0 + 0, 13] * v13 + c[r0 + 0, 14] * v14 + c[r0 + 0, 15] * v15 + c[r0 + 0, 16] * v16 + c[r0 + 0, 17] * v17 + c[r0 + 0, 18] * v18 + c[r0 + 0, 19] * v19 + c[r0 + 0, 20] * v20 + c[r0 + 0, 21] * v21 + c[r0 + 0, 22] * v22 + c[r0 + 0, 23] * v23 + c[r0 + 0, 24] * v24 + c[r0 + 0, 25] * v25 + c[r0 + 0, 26] * v26 + c[r0 + 0, 27] * v27 + c[r0 + 0, 28] * v28 + c[r0 + 0, 29] * v29 + c[r0 + 0, 30] * v30 + c[r0 + 0, 31] * v31 + c[r0 + 0, 32] * v32 + c[r0 + 0, 33] * v33 + d[r0 + 0, 0] * w0 + d[r0 + 0, 1] * w1 + d[r0 + 0, 2] * w2 + d[r0 + 0, 3] * w3
+                o1 = c[r0 + 1, 0] * v0 + c[r0 + 1, 1] * v1 + c[r0 + 1, 2] * v2 + c[r0 + 1, 3] * v3 + c[r0 + 1, 4] * v4 + c[r0 + 1, 5] * v5 + c[r0 + 1, 6] * v6 + c[r0 + 1, 7] * v7 + c[r0 + 1, 8] * v8 + c[r0 + 1, 9] * v9 + c[r0 + 1, 10] * v10 + c[r0 + 1, 11] * v11 + c[r0 + 1, 12] * v12 + c[r0 + 1, 13] * v13 + c[r0 + 1, 14] * v14 + c[r0 + 1, 15] * v15 + c[r0 + 1, 16] * v16 + c[r0 + 1, 17] * v17 + c[r0 + 1, 18] * v18 + c[r0 + 1, 19] * v19 + c[r0 + 1, 20] * v20 + c[r0 + 1, 21] * v21 + c[r0 + 1, 22] * v22 + c[r0 + 1, 23] * v23 + c[r0 + 1, 24] * v24 + c[r0 + 1, 25] * v25 + c[r0 + 1, 26] * v26 + c[r0 + 1, 27] * v27 + c[r0 + 1, 28] * v28 + c[r0 + 1, 29] * v29 + c[r0 + 1, 30] * v30 + c[r0 + 1, 31] * v31 + c[r0 + 1, 32] * v32 + c[r0 + 1, 33] * v33 + d[r0 + 1, 0] * w0 + d[r0 + 1, 1] * w1 + d[r0 + 1, 2] * w2 + d[r0 + 1, 3] * w3
+                o2 = c[r0 + 2, 0] * v0 + c[r0 + 2, 1] * v1 + c[r0 + 2, 2] * v2 + c[r0 + 2, 3] * v3 + c[r0 + 2, 4] * v4 + c[r0 + 2, 5] * v5 + c[r0 + 2, 6] * v6 + c[r0 + 2, 7] * v7 + c[r0 + 2, 8] * v8 + c[r0 + 2, 9] * v9 + c[r0 + 2, 10] * v10 + c[r0 + 2, 11] * v11 + c[r0 + 2, 12] * v12 + c[r0 + 2, 13] * v13 + c[r0 + 2, 14] * v14 + c[r0 + 2, 15] * v15 + c[r0 + 2, 16] * v16 + c[r0 + 2, 17] * v17 + c[r0 + 2, 18] * v18 + c[r0 + 2, 19] * v19 + c[r0 + 2, 20] * v20 + c[r0 + 2, 21] * v21 + c[r0 + 2, 22] * v22 + c[r0 + 2, 23] * v23 + c[r0 + 2, 24] * v24 + c[r0 + 2, 25] * v25 + c[r0 + 2, 26] * v26 + c[r0 + 2, 27] * v27 + c[r0 + 2, 28] * v28 + c[r0 + 2, 29] * v29 + c[r0 + 2, 30] * v30 + c[r0 + 2, 31] * v31 + c[r0 + 2, 32] * v32 + c[r0 + 2, 33] * v33 + d[r0 + 2, 0] * w0 + d[r0 + 2, 1] * w1 + d[r0 + 2, 2] * w2 + d[r0 + 2, 3] * w3
+                ys[r0 + 0, l] = o0
+                sq[r0 + 0, l] += o0 * o0
+                ys[r0 + 1, l] = o1
+                sq[r0 + 1, l] += o1 * o1
+                ys[r0 + 2, l] = o2
+                sq[r0 + 2, l] += o2 * o2
+        for l in range(LANES):
+            x0 = xs[0, l]; x1 = xs[1, l]; x2 = xs[2, l]; x3 = xs[3, l]; x4 = xs[4, l]; x5 = xs[5, l]; x6 = xs[6, l]; x7 = xs[7, l]; x8 = xs[8, l]; x9 = xs[9, l]; x10 = xs[10, l]; x11 = xs[11, l]; x12 = xs[12, l]; x13 = xs[13, l]; x14 = xs[14, l]; x15 = xs[15, l]; x16 = xs[16, l]; x17 = xs[17, l]; x18 = xs[18, l]; x19 = xs[19, l]; x20 = xs[20, l]; x21 = xs[21, l]; x22 = xs[22, l]; x23 = xs[23, l]; x24 = xs[24, l]; x25 = xs[25, l]; x26 = xs[26, l]; x27 = xs[27, l]; x28 = xs[28, l]; x29 = xs[29, l]; x30 = xs[30, l]; x31 = xs[31, l]; x32 = xs[32, l]; x33 = xs[33, l]
+            u0_0 = u[0, l]; u0_1 = u[1, l]; u0_2 = u[2, l]; u0_3 = u[3, l]
+            uh_0 = uh[0, l]; uh_1 = uh[1, l]; uh_2 = uh[2, l]; uh_3 = uh[3, l]
+            u1_0 = u1[0, l]; u1_1 = u1[1, l]; u1_2 = u1[2, l]; u1_3 = u1[3, l]
+            k1_0 = a[0, 15] * x15
+            k1_1 = a[1, 16] * x16
+            k1_2 = a[2, 17] * x17
+            k1_3 = a[3, 18] * x18
+            k1_4 = a[4, 19] * x19
+            k1_5 = a[5, 20] * x20
+            k1_6 = a[6, 21] * x21
+            k1_7 = a[7, 22] * x22
+            k1_8 = a[8, 23] * x23
+            k1_9 = a[9, 24] * x24
+            k1_10 = a[10, 25] * x25
+            k1_11 = a[11, 26] * x26
+            k1_12 = a[12, 27] * x27
+            k1_13 = a[13, 28] * x28
+            k1_14 = a[14, 29] * x29
+            k1_15 = a[15, 0] * x0 + a[15, 2] * x2 + a[15, 3] * x3 + a[15, 5] * x5 + a[15, 15] * x15 + a[15, 17] * x17 + a[15, 18] * x18 + a[15, 20] * x20
+            k1_16 = a[16, 1] * x1 + a[16, 3] * x3 + a[16, 4] * x4 + a[16, 5] * x5 + a[16, 6] * x6 + a[16, 16] * x16 + a[16, 18] * x18 + a[16, 20] * x20 + a[16, 30] * x30 + a[16, 31] * x31 + a[16, 32] * x32 + a[16, 33] * x33
+            k1_17 = a[17, 0] * x0 + a[17, 2] * x2 + a[17, 3] * x3 + a[17, 5] * x5 + a[17, 15] * x15 + a[17, 17] * x17 + a[17, 18] * x18 + a[17, 20] * x20
+            k1_18 = a[18, 0] * x0 + a[18, 1] * x1 + a[18, 2] * x2 + a[18, 3] * x3 + a[18, 7] * x7 + a[18, 9] * x9 + a[18, 15] * x15 + a[18, 16] * x16 + a[18, 17] * x17 + a[18, 18] * x18 + a[18, 22] * x22 + a[18, 24] * x24
+            k1_19 = a[19, 1] * x1 + a[19, 4] * x4 + a[19, 7] * x7 + a[19, 8] * x8 + a[19, 9] * x9 + a[19, 10] * x10 + a[19, 19] * x19 + a[19, 22] * x22 + a[19, 23] * x23 + a[19, 24] * x24 + a[19, 25] * x25 + a[19, 30] * x30 + a[19, 31] * x31
+            k1_20 = a[20, 0] * x0 + a[20, 1] * x1 + a[20, 2] * x2 + a[20, 5] * x5 + a[20, 11] * x11 + a[20, 13] * x13 + a[20, 15] * x15 + a[20, 16] * x16 + a[20, 17] * x17 + a[20, 20] * x20 + a[20, 26] * x26 + a[20, 28] * x28
+            k1_21 = a[21, 1] * x1 + a[21, 6] * x6 + a[21, 11] * x11 + a[21, 12] * x12 + a[21, 13] * x13 + a[21, 14] * x14 + a[21, 21] * x21 + a[21, 26] * x26 + a[21, 27] * x27 + a[21, 28] * x28 + a[21, 29] * x29 + a[21, 32] * x32 + a[21, 33] * x33
+            k1_22 = a[22, 3] * x3 + a[22, 4] * x4 + a[22, 7] * x7 + a[22, 8] * x8 + a[22, 18] * x18 + a[22, 19] * x19 + a[22, 22] * x22
+            k1_23 = a[23, 4] * x4 + a[23, 7] * x7 + a[23, 8] * x8 + a[23, 19] * x19 + a[23, 23] * x23 + b[23, 0] * u0_0
+            k1_24 = a[24, 3] * x3 + a[24, 4] * x4 + a[24, 9] * x9 + a[24, 10] * x10 + a[24, 18] * x18 + a[24, 19] * x19 + a[24, 24] * x24
+            k1_25 = a[25, 4] * x4 + a[25, 9] * x9 + a[25, 10] * x10 + a[25, 19] * x19 + a[25, 25] * x25 + b[25, 1] * u0_1
+            k1_26 = a[26, 5] * x5 + a[26, 6] * x6 + a[26, 11] * x11 + a[26, 12] * x12 + a[26, 20] * x20 + a[26, 21] * x21 + a[26, 26] * x26
+            k1_27 = a[27, 6] * x6 + a[27, 11] * x11 + a[27, 12] * x12 + a[27, 21] * x21 + a[27, 27] * x27 + b[27, 2] * u0_2
+            k1_28 = a[28, 5] * x5 + a[28, 6] * x6 + a[28, 13] * x13 + a[28, 14] * x14 + a[28, 20] * x20 + a[28, 21] * x21 + a[28, 28] * x28
+            k1_29 = a[29, 6] * x6 + a[29, 13] * x13 + a[29, 14] * x14 + a[29, 21] * x21 + a[29, 29] * x29 + b[29, 3] * u0_3
+            k1_30 = a[30, 1] * x1 + a[30, 4] * x4 + a[30, 30] * x30
+            k1_31 = a[31, 1] * x1 + a[31, 4] * x4 + a[31, 31] * x31
+            k1_32 = a[32, 1] * x1 + a[32, 6] * x6 + a[32, 32] * x32
+            k1_33 = a[33, 1] * x1 + a[33, 6] * x6 + a[33, 33] * x33
+            X2_0 = x0 + h2 * k1_0
+            X2_1 = x1 + h2 * k1_1
+            X2_2 = x2 + h2 * k1_2
+            X2_3 = x3 + h2 * k1_3
+            X2_4 = x4 + h2 * k1_4
+            X2_5 = x5 + h2 * k1_5
+            X2_6 = x6 + h2 * k1_6
+            X2_7 = x7 + h2 * k1_7
+            X2_8 = x8 + h2 * k1_8
+            X2_9 = x9 + h2 * k1_9
+            X2_10 = x10 + h2 * k1_10
+            X2_11 = x11 + h2 * k1_11
+            X2_12 = x12 + h2 * k1_12
+            X2_13 = x13 + h2 * k1_13
+            X2_14 = x14 + h2 * k1_14
+            X2_15 = x15 + h2 * k1_15
+            X2_16 = x16 + h2 * k1_16
+            X2_17 = x17 + h2 * k1_17
+            X2_18 = x18 + h2 * k1_18
+            X2_19 = x19 + h2 * k1_19
+            X2_20 = x20 + h2 * k1_20
+            X2_21 = x21 + h2 * k1_21
+            X2_22 = x22 + h2 * k1_22
+            X2_23 = x23 + h2 * k1_23
+            X2_24 = x24 + h2 * k1_24
+            X2_25 = x25 + h2 * k1_25
+            X2_26 = x26 + h2 * k1_26
+            X2_27 = x27 + h2 * k1_27
+            X2_28 = x28 + h2 * k1_28
+            X2_29 = x29 + h2 * k1_29
+            X2_30 = x30 + h2 * k1_30
+            X2_31 = x31 + h2 * k1_31
+            X2_32 = x32 + h2 * k1_32
+            X2_33 = x33 + h2 * k1_33
+            k2_0 = a[0, 15] * X2_15
+            k2_1 = a[1, 16] * X2_16
+            k2_2 = a[2, 17] * X2_17
+            k2_3 = a[3, 18] * X2_18
+            k2_4 = a[4, 19] * X2_19
+            k2_5 = a[5, 20] * X2_20
+            k2_6 = a[6, 21] * X2_21
+            k2_7 = a[7, 22] * X2_22
+            k2_8 = a[8, 23] * X2_23
+            k2_9 = a[9, 24] * X2_24
+            k2_10 = a[10, 25] * X2_25
+            k2_11 = a[11, 26] * X2_26
+            k2_12 = a[12, 27] * X2_27
+            k2_13 = a[13, 28] * X2_28
+            k2_14 = a[14, 29] * X2_29
+            k2_15 = a[15, 0] * X2_0 + a[15, 2] * X2_2 + a[15, 3] * X2_3 + a[15, 5] * X2_5 + a[15, 15] * X2_15 + a[15, 17] * X2_17 + a[15, 18] * X2_18 + a[15, 20] * X2_20
+            k2_16 = a[16, 1] * X2_1 + a[16, 3] * X2_3 + a[16, 4] * X2_4 + a[16, 5] * X2_5 + a[16, 6] * X2_6 + a[16, 16] * X2_16 + a[16, 18] * X2_18 + a[16, 20] * X2_20 + a[16, 30] * X2_30 + a[16, 31] * X2_31 + a[16, 32] * X2_32 + a[16, 33] * X2_33
+            k2_17 = a[17, 0] * X2_0 + a[17, 2] * X2_2 + a[17, 3] * X2_3 + a[17, 5] * X2_5 + a[17, 15] * X2_15 + a[17, 17] * X2_17 + a[17, 18] * X2_18 + a[17, 20] * X2_20
+            k2_18 = a[18, 0] * X2_0 + a[18, 1] * X2_1 + a[18, 2] * X2_2 + a[18, 3] * X2_3 + a[18, 7] * X2_7 + a[18, 9] * X2_9 + a[18, 15] * X2_15 + a[18, 16] * X2_16 + a[18, 17] * X2_17 + a[18, 18] * X2_18 + a[18, 22] * X2_22 + a[18, 24] * X2_24
+            k2_19 = a[19, 1] * X2_1 + a[19, 4] * X2_4 + a[19, 7] * X2_7 + a[19, 8] * X2_8 + a[19, 9] * X2_9 + a[19, 10] * X2_10 + a[19, 19] * X2_19 + a[19, 22] * X2_22 + a[19, 23] * X2_23 + a[19, 24] * X2_24 + a[19, 25] * X2_25 + a[19, 30] * X2_30 + a[19, 31] * X2_31
+            k2_20 = a[20, 0] * X2_0 + a[20, 1] * X2_1 + a[20, 2] * X2_2 + a[20, 5] * X2_5 + a[20, 11] * X2_11 + a[20, 13] * X2_13 + a[20, 15] * X2_15 + a[20, 16] * X2_16 + a[20, 17] * X2_17 + a[20, 20] * X2_20 + a[20, 26] * X2_26 + a[20, 28] * X2_28
+            k2_21 = a[21, 1] * X2_1 + a[21, 6] * X2_6 + a[21, 11] * X2_11 + a[21, 12] * X2_12 + a[21, 13] * X2_13 + a[21, 14] * X2_14 + a[21, 21] * X2_21 + a[21, 26] * X2_26 + a[21, 27] * X2_27 + a[21, 28] * X2_28 + a[21, 29] * X2_29 + a[21, 32] * X2_32 + a[21, 33] * X2_33
+            k2_22 = a[22, 3] * X2_3 + a[22, 4] * X2_4 + a[22, 7] * X2_7 + a[22, 8] * X2_8 + a[22, 18] * X2_18 + a[22, 19] * X2_19 + a[22, 22] * X2_22
+            k2_23 = a[23, 4] * X2_4 + a[23, 7] * X2_7 + a[23, 8] * X2_8 + a[23, 19] * X2_19 + a[23, 23] * X2_23 + b[23, 0] * uh_0
+            k2_24 = a[24, 3] * X2_3 + a[24, 4] * X2_4 + a[24, 9] * X2_9 + a[24, 10] * X2_10 + a[24, 18] * X2_18 + a[24, 19] * X2_19 + a[24, 24] * X2_24
+            k2_25 = a[25, 4] * X2_4 + a[25, 9] * X2_9 + a[25, 10] * X2_10 + a[25, 19] * X2_19 + a[25, 25] * X2_25 + b[25, 1] * uh_1
+            k2_26 = a[26, 5] * X2_5 + a[26, 6] * X2_6 + a[26, 11] * X2_11 + a[26, 12] * X2_12 + a[26, 20] * X2_20 + a[26, 21] * X2_21 + a[26, 26] * X2_26
+            k2_27 = a[27, 6] * X2_6 + a[27, 11] * X2_11 + a[27, 12] * X2_12 + a[27, 21] * X2_21 + a[27, 27] * X2_27 + b[27, 2] * uh_2
+            k2_28 = a[28, 5] * X2_5 + a[28, 6] * X2_6 + a[28, 13] * X2_13 + a[28, 14] * X2_14 + a[28, 20] * X2_20 + a[28, 21] * X2_21 + a[28, 28] * X2_28
+            k2_29 = a[29, 6] * X2_6 + a[29, 13] * X2_13 + a[29, 14] * X2_14 + a[29, 21] * X2_21 + a[29, 29] * X2_29 + b[29, 3] * uh_3
+            k2_30 = a[30, 1] * X2_1 + a[30, 4] * X2_4 + a[30, 30] * X2_30
+            k2_31 = a[31, 1] * X2_1 + a[31, 4] * X2_4 + a[31, 31] * X2_31
+            k2_32 = a[32, 1] * X2_1 + a[32, 6] * X2_6 + a[32, 32] * X2_32
+            k2_33 = a[33, 1] * X2_1 + a[33, 6] * X2_6 + a[33, 33] * X2_33
+            X3_0 = x0 + h2 * k2_0
+            X3_1 = x1 + h2 * k2_1
+            X3_2 = x2 + h2 * k2_2
+            X3_3 = x3 + h2 * k2_3
+            X3_4 = x4 + h2 * k2_4
+            X3_5 = x5 + h2 * k2_5
+            X3_6 = x6 + h2 * k2_6
+            X3_7 = x7 + h2 * k2_7
+            X3_8 = x8 + h2 * k2_8
+            X3_9 = x9 + h2 * k2_9
+            X3_10 = x10 + h2 * k2_10
+            X3_11 = x11 + h2 * k2_11
+            X3_12 = x12 + h2 * k2_12
+            X3_13 = x13 + h2 * k2_13
+            X3_14 = x14 + h2 * k2_14
+            X3_15 = x15 + h2 * k2_15
+            X3_16 = x16 + h2 * k2_16
+            X3_17 = x17 + h2 * k2_17
+            X3_18 = x18 + h2 * k2_18
+            X3_19 = x19 + h2 * k2_19
+            X3_20 = x20 + h2 * k2_20
+            X3_21 = x21 + h2 * k2_21
+            X3_22 = x22 + h2 * k2_22
+            X3_23 = x23 + h2 * k2_23
+            X3_24 = x24 + h2 * k2_24
+            X3_25 = x25 + h2 * k2_25
+            X3_26 = x26 + h2 * k2_26
+            X3_27 = x27 + h2 * k2_27
+            X3_28 = x28 + h2 * k2_28
+            X3_29 = x29 + h2 * k2_29
+            X3_30 = x30 + h2 * k2_30
+            X3_31 = x31 + h2 * k2_31
+            X3_32 = x32 + h2 * k2_32
+            X3_33 = x33 + h2 * k2_33
+            k3_0 = a[0, 15] * X3_15
+            k3_1 = a[1, 16] * X3_16
+            k3_2 = a[2, 17] * X3_17
+            k3_3 = a[3, 18] * X3_18
+            k3_4 = a[4, 19] * X3_19
+            k3_5 = a[5, 20] * X3_20
+            k3_6 = a[6, 21] * X3_21
+            k3_7 = a[7, 22] * X3_22
+            k3_8 = a[8, 23] * X3_23
+            k3_9 = a[9, 24] * X3_24
+            k3_10 = a[10, 25] * X3_25
+            k3_11 = a[11, 26] * X3_26
+            k3_12 = a[12, 27] * X3_27
+            k3_13 = a[13, 28] * X3_28
+            k3_14 = a[14, 29] * X3_29
+            k3_15 = a[15, 0] * X3_0 + a[15, 2] * X3_2 + a[15, 3] * X3_3 + a[15, 5] * X3_5 + a[15, 15] * X3_15 + a[15, 17] * X3_17 + a[15, 18] * X3_18 + a[15, 20] * X3_20
+            k3_16 = a[16, 1] * X3_1 + a[16, 3] * X3_3 + a[16, 4] * X3_4 + a[16, 5] * X3_5 + a[16, 6] * X3_6 + a[16, 16] * X3_16 + a[16, 18] * X3_18 + a[16, 20] * X3_20 + a[16, 30] * X3_30 + a[16, 31] * X3_31 + a[16, 32] * X3_32 + a[16, 33] * X3_33
+            k3_17 = a[17, 0] * X3_0 + a[17, 2] * X3_2 + a[17, 3] * X3_3 + a[17, 5] * X3_5 + a[17, 15] * X3_15 + a[17, 17] * X3_17 + a[17, 18] * X3_18 + a[17, 20] * X3_20
+            k3_18 = a[18, 0] * X3_0 + a[18, 1] * X3_1 + a[18, 2] * X3_2 + a[18, 3] * X3_3 + a[18, 7] * X3_7 + a[18, 9] * X3_9 + a[18, 15] * X3_15 + a[18, 16] * X3_16 + a[18, 17] * X3_17 + a[18, 18] * X3_18 + a[18, 22] * X3_22 + a[18, 24] * X3_24
+            k3_19 = a[19, 1] * X3_1 + a[19, 4] * X3_4 + a[19, 7] * X3_7 + a[19, 8] * X3_8 + a[19, 9] * X3_9 + a[19, 10] * X3_10 + a[19, 19] * X3_19 + a[19, 22] * X3_22 + a[19, 23] * X3_23 + a[19, 24] * X3_24 + a[19, 25] * X3_25 + a[19, 30] * X3_30 + a[19, 31] * X3_31
+            k3_20 = a[20, 0] * X3_0 + a[20, 1] * X3_1 + a[20, 2] * X3_2 + a[20, 5] * X3_5 + a[20, 11] * X3_11 + a[20, 13] * X3_13 + a[20, 15] * X3_15 + a[20, 16] * X3_16 + a[20, 17] * X3_17 + a[20, 20] * X3_20 + a[20, 26] * X3_26 + a[20, 28] * X3_28
+            k3_21 = a[21, 1] * X3_1 + a[21, 6] * X3_6 + a[21, 11] * X3_11 + a[21, 12] * X3_12 + a[21, 13] * X3_13 + a[21, 14] * X3_14 + a[21, 21] * X3_21 + a[21, 26] * X3_26 + a[21, 27] * X3_27 + a[21, 28] * X3_28 + a[21, 29] * X3_29 + a[21, 32] * X3_32 + a[21, 33] * X3_33
+            k3_22 = a[22, 3] * X3_3 + a[22, 4] * X3_4 + a[22, 7] * X3_7 + a[22, 8] * X3_8 + a[22, 18] * X3_18 + a[22, 19] * X3_19 + a[22, 22] * X3_22
+            k3_23 = a[23, 4] * X3_4 + a[23, 7] * X3_7 + a[23, 8] * X3_8 + a[23, 19] * X3_19 + a[23, 23] * X3_23 + b[23, 0] * uh_0
+            k3_24 = a[24, 3] * X3_3 + a[24, 4] * X3_4 + a[24, 9] * X3_9 + a[24, 10] * X3_10 + a[24, 18] * X3_18 + a[24, 19] * X3_19 + a[24, 24] * X3_24
+            k3_25 = a[25, 4] * X3_4 + a[25, 9] * X3_9 + a[25, 10] * X3_10 + a[25, 19] * X3_19 + a[25, 25] * X3_25 + b[25, 1] * uh_1
+            k3_26 = a[26, 5] * X3_5 + a[26, 6] * X3_6 + a[26, 11] * X3_11 + a[26, 12] * X3_12 + a[26, 20] * X3_20 + a[26, 21] * X3_21 + a[26, 26] * X3_26
+            k3_27 = a[27, 6] * X3_6 + a[27, 11] * X3_11 + a[27, 12] * X3_12 + a[27, 21] * X3_21 + a[27, 27] * X3_27 + b[27, 2] * uh_2
+            k3_28 = a[28, 5] * X3_5 + a[28, 6] * X3_6 + a[28, 13] * X3_13 + a[28, 14] * X3_14 + a[28, 20] * X3_20 + a[28, 21] * X3_21 + a[28, 28] * X3_28
+            k3_29 = a[29, 6] * X3_6 + a[29, 13] * X3_13 + a[29, 14] * X3_14 + a[29, 21] * X3_21 + a[29, 29] * X3_29 + b[29, 3] * uh_3
+            k3_30 = a[30, 1] * X3_1 + a[30, 4] * X3_4 + a[30, 30] * X3_30
+            k3_31 = a[31, 1] * X3_1 + a[31, 4] * X3_4 + a[31, 31] * X3_31
+            k3_32 = a[32, 1] * X3_1 + a[32, 6] * X3_6 + a[32, 32] * X3_32
+            k3_33 = a[33, 1] * X3_1 + a[33, 6] * X3_6 + a[33, 33] * X3_33
+            X4_0 = x0 + h * k3_0
+            X4_1 = x1 + h * k3_1
+            X4_2 = x2 + h * k3_2
+            X4_3 = x3 + h * k3_3
+            X4_4 = x4 + h * k3_4
+            X4_5 = x5 + h * k3_5
+            X4_6 = x6 + h * k3_6
+            X4_7 = x7 + h * k3_7
+            X4_8 = x8 + h * k3_8
+            X4_9 = x9 + h * k3_9
+            X4_10 = x10 + h * k3_10
+            X4_11 = x11 + h * k3_11
+            X4_12 = x12 + h * k3_12
+            X4_13 = x13 + h * k3_13
+            X4_14 = x14 + h * k3_14
+            X4_15 = x15 + h * k3_15
+            X4_16 = x16 + h * k3_16
+            X4_17 = x17 + h * k3_17
+            X4_18 = x18 + h * k3_18
+            X4_19 = x19 + h * k3_19
+            X4_20 = x20 + h * k3_20
+            X4_21 = x21 + h * k3_21
+            X4_22 = x22 + h * k3_22
+            X4_23 = x23 + h * k3_23
+            X4_24 = x24 + h * k3_24
+            X4_25 = x25 + h * k3_25
+            X4_26 = x26 + h * k3_26
+            X4_27 = x27 + h * k3_27
+            X4_28 = x28 + h * k3_28
+            X4_29 = x29 + h * k3_29
+            X4_30 = x30 + h * k3_30
+            X4_31 = x31 + h * k3_31
+            X4_32 = x32 + h * k3_32
+            X4_33 = x33 + h * k3_33
+            k4_0 = a[0, 15] * X4_15
+            k4_1 = a[1, 16] * X4_16
+            k4_2 = a[2, 17] * X4_17
+            k4_3 = a[3, 18] * X4_18
+            k4_4 = a[4, 19] * X4_19
+            k4_5 = a[5, 20] * X4_20
+            k4_6 = a[6, 21] * X4_21
+            k4_7 = a[7, 22] * X4_22
+            k4_8 = a[8, 23] * X4_23
+            k4_9 = a[9, 24] * X4_24
+            k4_10 = a[10, 25] * X4_25
+            k4_11 = a[11, 26] * X4_26
+            k4_12 = a[12, 27] * X4_27
+            k4_13 = a[13, 28] * X4_28
+            k4_14 = a[14, 29] * X4_29
+            k4_15 = a[15, 0] * X4_0 + a[15, 2] * X4_2 + a[15, 3] * X4_3 + a[15, 5] * X4_5 + a[15, 15] * X4_15 + a[15, 17] * X4_17 + a[15, 18] * X4_18 + a[15, 20] * X4_20
+            k4_16 = a[16, 1] * X4_1 + a[16, 3] * X4_3 + a[16, 4] * X4_4 + a[16, 5] * X4_5 + a[16, 6] * X4_6 + a[16, 16] * X4_16 + a[16, 18] * X4_18 + a[16, 20] * X4_20 + a[16, 30] * X4_30 + a[16, 31] * X4_31 + a[16, 32] * X4_32 + a[16, 33] * X4_33
+            k4_17 = a[17, 0] * X4_0 + a[17, 2] * X4_2 + a[17, 3] * X4_3 + a[17, 5] * X4_5 + a[17, 15] * X4_15 + a[17, 17] * X4_17 + a[17, 18] * X4_18 + a[17, 20] * X4_20
+            k4_18 = a[18, 0] * X4_0 + a[18, 1] * X4_1 + a[18, 2] * X4_2 + a[18, 3] * X4_3 + a[18, 7] * X4_7 + a[18, 9] * X4_9 + a[18, 15] * X4_15 + a[18, 16] * X4_16 + a[18, 17] * X4_17 + a[18, 18] * X4_18 + a[18, 22] * X4_22 + a[18, 24] * X4_24
+            k4_19 = a[19, 1] * X4_1 + a[19, 4] * X4_4 + a[19, 7] * X4_7 + a[19, 8] * X4_8 + a[19, 9] * X4_9 + a[19, 10] * X4_10 + a[19, 19] * X4_19 + a[19, 22] * X4_22 + a[19, 23] * X4_23 + a[19, 24] * X4_24 + a[19, 25] * X4_25 + a[19, 30] * X4_30 + a[19, 31] * X4_31
+            k4_20 = a[20, 0] * X4_0 + a[20, 1] * X4_1 + a[20, 2] * X4_2 + a[20, 5] * X4_5 + a[20, 11] * X4_11 + a[20, 13] * X4_13 + a[20, 15] * X4_15 + a[20, 16] * X4_16 + a[20, 17] * X4_17 + a[20, 20] * X4_20 + a[20, 26] * X4_26 + a[20, 28] * X4_28
+            k4_21 = a[21, 1] * X4_1 + a[21, 6] * X4_6 + a[21, 11] * X4_11 + a[21, 12] * X4_12 + a[21, 13] * X4_13 + a[21, 14] * X4_14 + a[21, 21] * X4_21 + a[21, 26] * X4_26 + a[21, 27] * X4_27 + a[21, 28] * X4_28 + a[21, 29] * X4_29 + a[21, 32] * X4_32 + a[21, 33] * X4_33
+            k4_22 = a[22, 3] * X4_3 + a[22, 4] * X4_4 + a[22, 7] * X4_7 + a[22, 8] * X4_8 + a[22, 18] * X4_18 + a[22, 19] * X4_19 + a[22, 22] * X4_22
+            k4_23 = a[23, 4] * X4_4 + a[23, 7] * X4_7 + a[23, 8] * X4_8 + a[23, 19] * X4_19 + a[23, 23] * X4_23 + b[23, 0] * u1_0
+            k4_24 = a[24, 3] * X4_3 + a[24, 4] * X4_4 + a[24, 9] * X4_9 + a[24, 10] * X4_10 + a[24, 18] * X4_18 + a[24, 19] * X4_19 + a[24, 24] * X4_24
+            k4_25 = a[25, 4] * X4_4 + a[25, 9] * X4_9 + a[25, 10] * X4_10 + a[25, 19] * X4_19 + a[25, 25] * X4_25 + b[25, 1] * u1_1
+            k4_26 = a[26, 5] * X4_5 + a[26, 6] * X4_6 + a[26, 11] * X4_11 + a[26, 12] * X4_12 + a[26, 20] * X4_20 + a[26, 21] * X4_21 + a[26, 26] * X4_26
+            k4_27 = a[27, 6] * X4_6 + a[27, 11] * X4_11 + a[27, 12] * X4_12 + a[27, 21] * X4_21 + a[27, 27] * X4_27 + b[27, 2] * u1_2
+            k4_28 = a[28, 5] * X4_5 + a[28, 6] * X4_6 + a[28, 13] * X4_13 + a[28, 14] * X4_14 + a[28, 20] * X4_20 + a[28, 21] * X4_21 + a[28, 28] * X4_28
+            k4_29 = a[29, 6] * X4_6 + a[29, 13] * X4_13 + a[29, 14] * X4_14 + a[29, 21] * X4_21 + a[29, 29] * X4_29 + b[29, 3] * u1_3
+            k4_30 = a[30, 1] * X4_1 + a[30, 4] * X4_4 + a[30, 30] * X4_30
+            k4_31 = a[31, 1] * X4_1 + a[31, 4] * X4_4 + a[31, 31] * X4_31
+            k4_32 = a[32, 1] * X4_1 + a[32, 6] * X4_6 + a[32, 32] * X4_32
+            k4_33 = a[33, 1] * X4_1 + a[33, 6] * X4_6 + a[33, 33] * X4_33
+            xs[0, l] = x0 + h6 * (k1_0 + 2.0 * k2_0 + 2.0 * k3_0 + k4_0)
+            xs[1, l] = x1 + h6 * (k1_1 + 2.0 * k2_1 + 2.0 * k3_1 + k4_1)
+            xs[2, l] = x2 + h6 * (k1_2 + 2.0 * k2_2 + 2.0 * k3_2 + k4_2)
+            xs[3, l] = x3 + h6 * (k1_3 + 2.0 * k2_3 + 2.0 * k3_3 + k4_3)
+            xs[4, l] = x4 + h6 * (k1_4 + 2.0 * k2_4 + 2.0 * k3_4 + k4_4)
+            xs[5, l] = x5 + h6 * (k1_5 + 2.0 * k2_5 + 2.0 * k3_5 + k4_5)
+            xs[6, l] = x6 + h6 * (k1_6 + 2.0 * k2_6 + 2.0 * k3_6 + k4_6)
+            xs[7, l] = x7 + h6 * (k1_7 + 2.0 * k2_7 + 2.0 * k3_7 + k4_7)
+            xs[8, l] = x8 + h6 * (k1_8 + 2.0 * k2_8 + 2.0 * k3_8 + k4_8)
+            xs[9, l] = x9 + h6 * (k1_9 + 2.0 * k2_9 + 2.0 * k3_9 + k4_9)
+            xs[10, l] = x10 + h6 * (k1_10 + 2.0 * k2_10 + 2.0 * k3_10 + k4_10)
+            xs[11, l] = x11 + h6 * (k1_11 + 2.0 * k2_11 + 2.0 * k3_11 + k4_11)
+            xs[12, l] = x12 + h6 * (k1_12 + 2.0 * k2_12 + 2.0 * k3_12 + k4_12)
+            xs[13, l] = x13 + h6 * (k1_13 + 2.0 * k2_13 + 2.0 * k3_13 + k4_13)
+            xs[14, l] = x14 + h6 * (k1_14 + 2.0 * k2_14 + 2.0 * k3_14 + k4_14)
+            xs[15, l] = x15 + h6 * (k1_15 + 2.0 * k2_15 + 2.0 * k3_15 + k4_15)
+            xs[16, l] = x16 + h6 * (k1_16 + 2.0 * k2_16 + 2.0 * k3_16 + k4_16)
+            xs[17, l] = x17 + h6 * (k1_17 + 2.0 * k2_17 + 2.0 * k3_17 + k4_17)
+            xs[18, l] = x18 + h6 * (k1_18 + 2.0 * k2_18 + 2.0 * k3_18 + k4_18)
+            xs[19, l] = x19 + h6 * (k1_19 + 2.0 * k2_19 + 2.0 * k3_19 + k4_19)
+            xs[20, l] = x20 + h6 * (k1_20 + 2.0 * k2_20 + 2.0 * k3_20 + k4_20)
+            xs[21, l] = x21 + h6 * (k1_21 + 2.0 * k2_21 + 2.0 * k3_21 + k4_21)
+            xs[22, l] = x22 + h6 * (k1_22 + 2.0 * k2_22 + 2.0 * k3_22 + k4_22)
+            xs[23, l] = x23 + h6 * (k1_23 + 2.0 * k2_23 + 2.0 * k3_23 + k4_23)
+            xs[24, l] = x24 + h6 * (k1_24 + 2.0 * k2_24 + 2.0 * k3_24 + k4_24)
+            xs[25, l] = x25 + h6 * (k1_25 + 2.0 * k2_25 + 2.0 * k3_25 + k4_25)
+            xs[26, l] = x26 + h6 * (k1_26 + 2.0 * k2_26 + 2.0 * k3_26 + k4_26)
+            xs[27, l] = x27 + h6 * (k1_27 + 2.0 * k2_27 + 2.0 * k3_27 + k4_27)
+            xs[28, l] = x28 + h6 * (k1_28 + 2.0 * k2_28 + 2.0 * k3_28 + k4_28)
+            xs[29, l] = x29 + h6 * (k1_29 + 2.0 * k2_29 + 2.0 * k3_29 + k4_29)
+            xs[30, l] = x30 + h6 * (k1_30 + 2.0 * k2_30 + 2.0 * k3_30 + k4_30)
+            xs[31, l] = x31 + h6 * (k1_31 + 2.0 * k2_31 + 2.0 * k3_31 + k4_31)
+            xs[32, l] = x32 + h6 * (k1_32 + 2.0 * k2_32 + 2.0 * k3_32 + k4_32)
+            xs[33, l] = x33 + h6 * (k1_33 + 2.0 * k2_33 + 2.0 * k3_33 + k4_33)
+        if want_out:
+            for i in range(ny):
+                for l in range(LANES):
+                    out[k, i, l0 + l] = ys[i, l]
+    if want_vmax:
+        for l in range(LANES):
+            vmax[0, l0 + l] = vm0[l]; vmax[1, l0 + l] = vm1[l]
+    for i in range(34):
+        for l in range(LANES):
+            x[i, l0 + l] = xs[i, l]
+    for i in range(ny):
+        for l in range(LANES):
+            sumsq[i, l0 + l] = sq[i, l]
+
+
+@njit(**_PJIT)
+def vx_rk4_coach_y32(x, eta, offs, n_steps, a, b, c, d, dt, out, states, sumsq, vmax, want_out, want_states, want_vmax, wy, wyd, wpsi, inv_v):
+    """Classical RK4 steps of x' = a x + b u for a vehicle of 34 states and 4 inputs, on the structural
+    non-zeros of a and b (PATTERNS['coach_y32']); u[j] read at rows 2k, 2k + 1, 2k + 2 plus offs[j];
+    y = c x + d u(t_k) (c, d padded to a multiple of 3 rows)."""
+    for blk in prange(x.shape[1] // LANES):
+        _vx_rk4_coach_y32_block(np.int64(blk), x, eta, offs, n_steps, a, b, c, d, dt, out, states, sumsq, vmax, want_out, want_states, want_vmax, wy, wyd, wpsi, inv_v)
+
+
+@njit(**_JIT)
+def _vx_exact_modal_coach_y32_no_yaw_dampers_block(blk, x, eta, offs, n_steps, lam, gz, t, tinv, g1, ct, dw, out, states, sumsq, vmax, want_out, want_states, want_vmax, wy, wyd, wpsi, inv_v):
+    """One block of LANES lanes of :func:`vx_exact_modal_coach_y32_no_yaw_dampers`."""
+    l0 = blk * LANES
+    ny = sumsq.shape[0]
+    ng = -(-ny // 3)
+    xs = np.empty((30, LANES))
+    ws = np.empty((30, LANES))
+    u = np.empty((4, LANES))
+    ys = np.empty((ng * 3, LANES))
+    sq = np.zeros((ng * 3, LANES))
+    for i in range(30):
+        for l in range(LANES):
+            xs[i, l] = x[i, l0 + l]
+    for i in range(ny):
+        for l in range(LANES):
+            sq[i, l] = sumsq[i, l0 + l]
+    vm0 = np.zeros(LANES)
+    vm1 = np.zeros(LANES)
+    if want_vmax:
+        for l in range(LANES):
+            vm0[l] = vmax[0, l0 + l]; vm1[l] = vmax[1, l0 + l]
+    if want_states and n_steps > 0:
+        for i in range(30):
+            for l in range(LANES):
+                states[0, i, l0 + l] = xs[i, l]
+    _read_inputs(u, eta, offs, 0, l0)
+    _to_modal(xs, ws, tinv, g1, u)
+    ry0 = wy[0]; rv0 = wyd[0]; rp0 = wpsi[0]; ry1 = wy[1]; rv1 = wyd[1]; rp1 = wpsi[1]; ry2 = wy[2]; rv2 = wyd[2]; rp2 = wpsi[2]; ry3 = wy[3]; rv3 = wyd[3]; rp3 = wpsi[3]
+    for k in range(n_steps):
+        _read_inputs(u, eta, offs, k, l0)
+        if want_states and k > 0:
+            _from_modal(ws, xs, t, g1, u)
+            for i in range(30):
+                for l in range(LANES):
+                    states[k, i, l0 + l] = ws[i, l]
+        if want_vmax:
+            for l in range(LANES):
+                z0 = xs[0, l]; z1 = xs[1, l]; z2 = xs[2, l]; z3 = xs[3, l]; z4 = xs[4, l]; z5 = xs[5, l]; z6 = xs[6, l]; z7 = xs[7, l]; z8 = xs[8, l]; z9 = xs[9, l]; z10 = xs[10, l]; z11 = xs[11, l]; z12 = xs[12, l]; z13 = xs[13, l]; z14 = xs[14, l]; z15 = xs[15, l]; z16 = xs[16, l]; z17 = xs[17, l]; z18 = xs[18, l]; z19 = xs[19, l]; z20 = xs[20, l]; z21 = xs[21, l]; z22 = xs[22, l]; z23 = xs[23, l]; z24 = xs[24, l]; z25 = xs[25, l]; z26 = xs[26, l]; z27 = xs[27, l]; z28 = xs[28, l]; z29 = xs[29, l]
+                dv = abs(t[ry0, 0] * z0 + t[ry0, 1] * z1 + t[ry0, 2] * z2 + t[ry0, 3] * z3 + t[ry0, 4] * z4 + t[ry0, 5] * z5 + t[ry0, 6] * z6 + t[ry0, 7] * z7 + t[ry0, 8] * z8 + t[ry0, 9] * z9 + t[ry0, 10] * z10 + t[ry0, 11] * z11 + t[ry0, 12] * z12 + t[ry0, 13] * z13 + t[ry0, 14] * z14 + t[ry0, 15] * z15 + t[ry0, 16] * z16 + t[ry0, 17] * z17 + t[ry0, 18] * z18 + t[ry0, 19] * z19 + t[ry0, 20] * z20 + t[ry0, 21] * z21 + t[ry0, 22] * z22 + t[ry0, 23] * z23 + t[ry0, 24] * z24 + t[ry0, 25] * z25 + t[ry0, 26] * z26 + t[ry0, 27] * z27 + t[ry0, 28] * z28 + t[ry0, 29] * z29 + g1[ry0, 0] * u[0, l] + g1[ry0, 1] * u[1, l] + g1[ry0, 2] * u[2, l] + g1[ry0, 3] * u[3, l] - u[0, l])
+                vm0[l] = dv if dv > vm0[l] else vm0[l]
+                dv = abs((t[rv0, 0] * z0 + t[rv0, 1] * z1 + t[rv0, 2] * z2 + t[rv0, 3] * z3 + t[rv0, 4] * z4 + t[rv0, 5] * z5 + t[rv0, 6] * z6 + t[rv0, 7] * z7 + t[rv0, 8] * z8 + t[rv0, 9] * z9 + t[rv0, 10] * z10 + t[rv0, 11] * z11 + t[rv0, 12] * z12 + t[rv0, 13] * z13 + t[rv0, 14] * z14 + t[rv0, 15] * z15 + t[rv0, 16] * z16 + t[rv0, 17] * z17 + t[rv0, 18] * z18 + t[rv0, 19] * z19 + t[rv0, 20] * z20 + t[rv0, 21] * z21 + t[rv0, 22] * z22 + t[rv0, 23] * z23 + t[rv0, 24] * z24 + t[rv0, 25] * z25 + t[rv0, 26] * z26 + t[rv0, 27] * z27 + t[rv0, 28] * z28 + t[rv0, 29] * z29 + g1[rv0, 0] * u[0, l] + g1[rv0, 1] * u[1, l] + g1[rv0, 2] * u[2, l] + g1[rv0, 3] * u[3, l]) * inv_v - (t[rp0, 0] * z0 + t[rp0, 1] * z1 + t[rp0, 2] * z2 + t[rp0, 3] * z3 + t[rp0, 4] * z4 + t[rp0, 5] * z5 + t[rp0, 6] * z6 + t[rp0, 7] * z7 + t[rp0, 8] * z8 + t[rp0, 9] * z9 + t[rp0, 10] * z10 + t[rp0, 11] * z11 + t[rp0, 12] * z12 + t[rp0, 13] * z13 + t[rp0, 14] * z14 + t[rp0, 15] * z15 + t[rp0, 16] * z16 + t[rp0, 17] * z17 + t[rp0, 18] * z18 + t[rp0, 19] * z19 + t[rp0, 20] * z20 + t[rp0, 21] * z21 + t[rp0, 22] * z22 + t[rp0, 23] * z23 + t[rp0, 24] * z24 + t[rp0, 25] * z25 + t[rp0, 26] * z26 + t[rp0, 27] * z27 + t[rp0, 28] * z28 + t[rp0, 29] * z29 + g1[rp0, 0] * u[0, l] + g1[rp0, 1] * u[1, l] + g1[rp0, 2] * u[2, l] + g1[rp0, 3] * u[3, l]))
+                vm1[l] = dv if dv > vm1[l] else vm1[l]
+                dv = abs(t[ry1, 0] * z0 + t[ry1, 1] * z1 + t[ry1, 2] * z2 + t[ry1, 3] * z3 + t[ry1, 4] * z4 + t[ry1, 5] * z5 + t[ry1, 6] * z6 + t[ry1, 7] * z7 + t[ry1, 8] * z8 + t[ry1, 9] * z9 + t[ry1, 10] * z10 + t[ry1, 11] * z11 + t[ry1, 12] * z12 + t[ry1, 13] * z13 + t[ry1, 14] * z14 + t[ry1, 15] * z15 + t[ry1, 16] * z16 + t[ry1, 17] * z17 + t[ry1, 18] * z18 + t[ry1, 19] * z19 + t[ry1, 20] * z20 + t[ry1, 21] * z21 + t[ry1, 22] * z22 + t[ry1, 23] * z23 + t[ry1, 24] * z24 + t[ry1, 25] * z25 + t[ry1, 26] * z26 + t[ry1, 27] * z27 + t[ry1, 28] * z28 + t[ry1, 29] * z29 + g1[ry1, 0] * u[0, l] + g1[ry1, 1] * u[1, l] + g1[ry1, 2] * u[2, l] + g1[ry1, 3] * u[3, l] - u[1, l])
+                vm0[l] = dv if dv > vm0[l] else vm0[l]
+                dv = abs((t[rv1, 0] * z0 + t[rv1, 1] * z1 + t[rv1, 2] * z2 + t[rv1, 3] * z3 + t[rv1, 4] * z4 + t[rv1, 5] * z5 + t[rv1, 6] * z6 + t[rv1, 7] * z7 + t[rv1, 8] * z8 + t[rv1, 9] * z9 + t[rv1, 10] * z10 + t[rv1, 11] * z11 + t[rv1, 12] * z12 + t[rv1, 13] * z13 + t[rv1, 14] * z14 + t[rv1, 15] * z15 + t[rv1, 16] * z16 + t[rv1, 17] * z17 + t[rv1, 18] * z18 + t[rv1, 19] * z19 + t[rv1, 20] * z20 + t[rv1, 21] * z21 + t[rv1, 22] * z22 + t[rv1, 23] * z23 + t[rv1, 24] * z24 + t[rv1, 25] * z25 + t[rv1, 26] * z26 + t[rv1, 27] * z27 + t[rv1, 28] * z28 + t[rv1, 29] * z29 + g1[rv1, 0] * u[0, l] + g1[rv1, 1] * u[1, l] + g1[rv1, 2] * u[2, l] + g1[rv1, 3] * u[3, l]) * inv_v - (t[rp1, 0] * z0 + t[rp1, 1] * z1 + t[rp1, 2] * z2 + t[rp1, 3] * z3 + t[rp1, 4] * z4 + t[rp1, 5] * z5 + t[rp1, 6] * z6 + t[rp1, 7] * z7 + t[rp1, 8] * z8 + t[rp1, 9] * z9 + t[rp1, 10] * z10 + t[rp1, 11] * z11 + t[rp1, 12] * z12 + t[rp1, 13] * z13 + t[rp1, 14] * z14 + t[rp1, 15] * z15 + t[rp1, 16] * z16 + t[rp1, 17] * z17 + t[rp1, 18] * z18 + t[rp1, 19] * z19 + t[rp1, 20] * z20 + t[rp1, 21] * z21 + t[rp1, 22] * z22 + t[rp1, 23] * z23 + t[rp1, 24] * z24 + t[rp1, 25] * z25 + t[rp1, 26] * z26 + t[rp1, 27] * z27 + t[rp1, 28] * z28 + t[rp1, 29] * z29 + g1[rp1, 0] * u[0, l] + g1[rp1, 1] * u[1, l] + g1[rp1, 2] * u[2, l] + g1[rp1, 3] * u[3, l]))
+                vm1[l] = dv if dv > vm1[l] else vm1[l]
+                dv = abs(t[ry2, 0] * z0 + t[ry2, 1] * z1 + t[ry2, 2] * z2 + t[ry2, 3] * z3 + t[ry2, 4] * z4 + t[ry2, 5] * z5 + t[ry2, 6] * z6 + t[ry2, 7] * z7 + t[ry2, 8] * z8 + t[ry2, 9] * z9 + t[ry2, 10] * z10 + t[ry2, 11] * z11 + t[ry2, 12] * z12 + t[ry2, 13] * z13 + t[ry2, 14] * z14 + t[ry2, 15] * z15 + t[ry2, 16] * z16 + t[ry2, 17] * z17 + t[ry2, 18] * z18 + t[ry2, 19] * z19 + t[ry2, 20] * z20 + t[ry2, 21] * z21 + t[ry2, 22] * z22 + t[ry2, 23] * z23 + t[ry2, 24] * z24 + t[ry2, 25] * z25 + t[ry2, 26] * z26 + t[ry2, 27] * z27 + t[ry2, 28] * z28 + t[ry2, 29] * z29 + g1[ry2, 0] * u[0, l] + g1[ry2, 1] * u[1, l] + g1[ry2, 2] * u[2, l] + g1[ry2, 3] * u[3, l] - u[2, l])
+                vm0[l] = dv if dv > vm0[l] else vm0[l]
+                dv = abs((t[rv2, 0] * z0 + t[rv2, 1] * z1 + t[rv2, 2] * z2 + t[rv2, 3] * z3 + t[rv2, 4] * z4 + t[rv2, 5] * z5 + t[rv2, 6] * z6 + t[rv2, 7] * z7 + t[rv2, 8] * z8 + t[rv2, 9] * z9 + t[rv2, 10] * z10 + t[rv2, 11] * z11 + t[rv2, 12] * z12 + t[rv2, 13] * z13 + t[rv2, 14] * z14 + t[rv2, 15] * z15 + t[rv2, 16] * z16 + t[rv2, 17] * z17 + t[rv2, 18] * z18 + t[rv2, 19] * z19 + t[rv2, 20] * z20 + t[rv2, 21] * z21 + t[rv2, 22] * z22 + t[rv2, 23] * z23 + t[rv2, 24] * z24 + t[rv2, 25] * z25 + t[rv2, 26] * z26 + t[rv2, 27] * z27 + t[rv2, 28] * z28 + t[rv2, 29] * z29 + g1[rv2, 0] * u[0, l] + g1[rv2, 1] * u[1, l] + g1[rv2, 2] * u[2, l] + g1[rv2, 3] * u[3, l]) * inv_v - (t[rp2, 0] * z0 + t[rp2, 1] * z1 + t[rp2, 2] * z2 + t[rp2, 3] * z3 + t[rp2, 4] * z4 + t[rp2, 5] * z5 + t[rp2, 6] * z6 + t[rp2, 7] * z7 + t[rp2, 8] * z8 + t[rp2, 9] * z9 + t[rp2, 10] * z10 + t[rp2, 11] * z11 + t[rp2, 12] * z12 + t[rp2, 13] * z13 + t[rp2, 14] * z14 + t[rp2, 15] * z15 + t[rp2, 16] * z16 + t[rp2, 17] * z17 + t[rp2, 18] * z18 + t[rp2, 19] * z19 + t[rp2, 20] * z20 + t[rp2, 21] * z21 + t[rp2, 22] * z22 + t[rp2, 23] * z23 + t[rp2, 24] * z24 + t[rp2, 25] * z25 + t[rp2, 26] * z26 + t[rp2, 27] * z27 + t[rp2, 28] * z28 + t[rp2, 29] * z29 + g1[rp2, 0] * u[0, l] + g1[rp2, 1] * u[1, l] + g1[rp2, 2] * u[2, l] + g1[rp2, 3] * u[3, l]))
+                vm1[l] = dv if dv > vm1[l] else vm1[l]
+                dv = abs(t[ry3, 0] * z0 + t[ry3, 1] * z1 + t[ry3, 2] * z2 + t[ry3, 3] * z3 + t[ry3, 4] * z4 + t[ry3, 5] * z5 + t[ry3, 6] * z6 + t[ry3, 7] * z7 + t[ry3, 8] * z8 + t[ry3, 9] * z9 + t[ry3, 10] * z10 + t[ry3, 11] * z11 + t[ry3, 12] * z12 + t[ry3, 13] * z13 + t[ry3, 14] * z14 + t[ry3, 15] * z15 + t[ry3, 16] * z16 + t[ry3, 17] * z17 + t[ry3, 18] * z18 + t[ry3, 19] * z19 + t[ry3, 20] * z20 + t[ry3, 21] * z21 + t[ry3, 22] * z22 + t[ry3, 23] * z23 + t[ry3, 24] * z24 + t[ry3, 25] * z25 + t[ry3, 26] * z26 + t[ry3, 27] * z27 + t[ry3, 28] * z28 + t[ry3, 29] * z29 + g1[ry3, 0] * u[0, l] + g1[ry3, 1] * u[1, l] + g1[ry3, 2] * u[2, l] + g1[ry3, 3] * u[3, l] - u[3, l])
+                vm0[l] = dv if dv > vm0[l] else vm0[l]
+                dv = abs((t[rv3, 0] * z0 + t[rv3, 1] * z1 + t[rv3, 2] * z2 + t[rv3, 3] * z3 + t[rv3, 4] * z4 + t[rv3, 5] * z5 + t[rv3, 6] * z6 + t[rv3, 7] * z7 + t[rv3, 8] * z8 + t[rv3, 9] * z9 + t[rv3, 10] * z10 + t[rv3, 11] * z11 + t[rv3, 12] * z12 + t[rv3, 13] * z13 + t[rv3, 14] * z14 + t[rv3, 15] * z15 + t[rv3, 16] * z16 + t[rv3, 17] * z17 + t[rv3, 18] * z18 + t[rv3, 19] * z19 + t[rv3, 20] * z20 + t[rv3, 21] * z21 + t[rv3, 22] * z22 + t[rv3, 23] * z23 + t[rv3, 24] * z24 + t[rv3, 25] * z25 + t[rv3, 26] * z26 + t[rv3, 27] * z27 + t[rv3, 28] * z28 + t[rv3, 29] * z29 + g1[rv3, 0] * u[0, l] + g1[rv3, 1] * u[1, l] + g1[rv3, 2] * u[2, l] + g1[rv3, 3] * u[3, l]) * inv_v - (t[rp3, 0] * z0 + t[rp3, 1] * z1 + t[rp3, 2] * z2 + t[rp3, 3] * z3 + t[rp3, 4] * z4 + t[rp3, 5] * z5 + t[rp3, 6] * z6 + t[rp3, 7] * z7 + t[rp3, 8] * z8 + t[rp3, 9] * z9 + t[rp3, 10] * z10 + t[rp3, 11] * z11 + t[rp3, 12] * z12 + t[rp3, 13] * z13 + t[rp3, 14] * z14 + t[rp3, 15] * z15 + t[rp3, 16] * z16 + t[rp3, 17] * z17 + t[rp3, 18] * z18 + t[rp3, 19] * z19 + t[rp3, 20] * z20 + t[rp3, 21] * z21 + t[rp3, 22] * z22 + t[rp3, 23] * z23 + t[rp3, 24] * z24 + t[rp3, 25] * z25 + t[rp3, 26] * z26 + t[rp3, 27] * z27 + t[rp3, 28] * z28 + t[rp3, 29] * z29 + g1[rp3, 0] * u[0, l] + g1[rp3, 1] * u[1, l] + g1[rp3, 2] * u[2, l] + g1[rp3, 3] * u[3, l]))
+                vm1[l] = dv if dv > vm1[l] else vm1[l]
+        for g in range(ng):
+            r0 = 3 * g
+            for l in range(LANES):
+                v0 = xs[0, l]; v1 = xs[1, l]; v2 = xs[2, l]; v3 = xs[3, l]; v4 = xs[4, l]; v5 = xs[5, l]; v6 = xs[6, l]; v7 = xs[7, l]; v8 = xs[8, l]; v9 = xs[9, l]; v10 = xs[10, l]; v11 = xs[11, l]; v12 = xs[12, l]; v13 = xs[13, l]; v14 = xs[14, l]; v15 = xs[15, l]; v16 = xs[16, l]; v17 = xs[17, l]; v18 = xs[18, l]; v19 = xs[19, l]; v20 = xs[20, l]; v21 = xs[21, l]; v22 = xs[22, l]; v23 = xs[23, l]; v24 = xs[24, l]; v25 = xs[25, l]; v26 = xs[26, l]; v27 = xs[27, l]; v28 = xs[28, l]; v29 = xs[29, l]
+                w0 = u[0, l]; w1 = u[1, l]; w2 = u[2, l]; w3 = u[3, l]
+                o0 = ct[r0 + 0, 0] * v0 + ct[r0 + 0, 1] * v1 + ct[r0 + 0, 2] * v2 + ct[r0 + 0, 3] * v3 + ct[r0 + 0, 4] * v4 + ct[r0 + 0, 5] * v5 + ct[r0 + 0, 6] * v6 + ct[r0 + 0, 7] * v7 + ct[r0 + 0, 8] * v8 + ct[r0 + 0, 9] * v9 + ct[r0 + 0, 10] * v10 + ct[r0 + 0, 11] * v11 + ct[r0 + 0, 12] * v12 + ct[r0 + 0, 13] * v13 + ct[r0 + 0, 14] * v14 + ct[r0 + 0, 15] * v15 + ct[r0 + 0, 16] * v16 + ct[r0 + 0, 17] * v17 + ct[r0 + 0, 18] * v18 + ct[r0 + 0, 19] * v19 + ct[r0 + 0, 20] * v20 + ct[r0 + 0, 21] * v21 + ct[r0 + 0, 22] * v22 + ct[r0 + 0, 23] * v23 + ct[r0 + 0, 24] * v24 + ct[r0 + 0, 25] * v25 + ct[r0 + 0, 26] * v26 + ct[r0 + 0, 27] * v27 + ct[r0 + 0, 28] * v28 + ct[r0 + 0, 29] * v29 + dw[r0 + 0, 0] * w0 + dw[r0 + 0, 1] * w1 + dw[r0 + 0, 2] * w2 + dw[r0 + 0, 3] * w3
+                o1 = ct[r0 + 1, 0] * v0 + ct[r0 + 1, 1] * v1 + ct[r0 + 1, 2] * v2 + ct[r0 + 1, 3] * v3 + ct[r0 + 1, 4] * v4 + ct[r0 + 1, 5] * v5 + ct[r0 + 1, 6] * v6 + ct[r0 + 1, 7] * v7 + ct[r0 + 1, 8] * v8 + ct[r0 + 1, 9] * v9 + ct[r0 + 1, 10] * v10 + ct[r0 + 1, 11] * v11 + ct[r0 + 1, 12] * v12 + ct[r0 + 1, 13] * v13 + ct[r0 + 1, 14] * v14 + ct[r0 + 1, 15] * v15 + ct[r0 + 1, 16] * v16 + ct[r0 + 1, 17] * v17 + ct[r0 + 1, 18] * v18 + ct[r0 + 1, 19] * v19 + ct[r0 + 1, 20] * v20 + ct[r0 + 1, 21] * v21 + ct[r0 + 1, 22] * v22 + ct[r0 + 1, 23] * v23 + ct[r0 + 1, 24] * v24 + ct[r0 + 1, 25] * v25 + ct[r0 + 1, 26] * v26 + ct[r0 + 1, 27] * v27 + ct[r0 + 1, 28] * v28 + ct[r0 + 1, 29] * v29 + dw[r0 + 1, 0] * w0 + dw[r0 + 1, 1] * w1 + dw[r0 + 1, 2] * w2 + dw[r0 + 1, 3] * w3
+                o2 = ct[r0 + 2, 0] * v0 + ct[r0 + 2, 1] * v1 + ct[r0 + 2, 2] * v2 + ct[r0 + 2, 3] * v3 + ct[r0 + 2, 4] * v4 + ct[r0 + 2, 5] * v5 + ct[r0 + 2, 6] * v6 + ct[r0 + 2, 7] * v7 + ct[r0 + 2, 8] * v8 + ct[r0 + 2, 9] * v9 + ct[r0 + 2, 10] * v10 + ct[r0 + 2, 11] * v11 + ct[r0 + 2, 12] * v12 + ct[r0 + 2, 13] * v13 + ct[r0 + 2, 14] * v14 + ct[r0 + 2, 15] * v15 + ct[r0 + 2, 16] * v16 + ct[r0 + 2, 17] * v17 + ct[r0 + 2, 18] * v18 + ct[r0 + 2, 19] * v19 + ct[r0 + 2, 20] * v20 + ct[r0 + 2, 21] * v21 + ct[r0 + 2, 22] * v22 + ct[r0 + 2, 23] * v23 + ct[r0 + 2, 24] * v24 + ct[r0 + 2, 25] * v25 + ct[r0 + 2, 26] * v26 + ct[r0 + 2, 27] * v27 + ct[r0 + 2, 28] * v28 + ct[r0 + 2, 29] * v29 + dw[r0 + 2, 0] * w0 + dw[r0 + 2, 1] * w1 + dw[r0 + 2, 2] * w2 + dw[r0 + 2, 3] * w3
+                ys[r0 + 0, l] = o0
+                sq[r0 + 0, l] += o0 * o0
+                ys[r0 + 1, l] = o1
+                sq[r0 + 1, l] += o1 * o1
+                ys[r0 + 2, l] = o2
+                sq[r0 + 2, l] += o2 * o2
+        for l in range(LANES):
+            z0 = xs[0, l]; z1 = xs[1, l]; z2 = xs[2, l]; z3 = xs[3, l]; z4 = xs[4, l]; z5 = xs[5, l]; z6 = xs[6, l]; z7 = xs[7, l]; z8 = xs[8, l]; z9 = xs[9, l]; z10 = xs[10, l]; z11 = xs[11, l]; z12 = xs[12, l]; z13 = xs[13, l]; z14 = xs[14, l]; z15 = xs[15, l]; z16 = xs[16, l]; z17 = xs[17, l]; z18 = xs[18, l]; z19 = xs[19, l]; z20 = xs[20, l]; z21 = xs[21, l]; z22 = xs[22, l]; z23 = xs[23, l]; z24 = xs[24, l]; z25 = xs[25, l]; z26 = xs[26, l]; z27 = xs[27, l]; z28 = xs[28, l]; z29 = xs[29, l]
+            w0 = u[0, l]; w1 = u[1, l]; w2 = u[2, l]; w3 = u[3, l]
+            xs[0, l] = lam[0, 0] * z0 + lam[0, 1] * z1 + gz[0, 0] * w0 + gz[0, 1] * w1 + gz[0, 2] * w2 + gz[0, 3] * w3
+            xs[1, l] = lam[1, 0] * z0 + lam[1, 1] * z1 + gz[1, 0] * w0 + gz[1, 1] * w1 + gz[1, 2] * w2 + gz[1, 3] * w3
+            xs[2, l] = lam[2, 0] * z2 + lam[2, 1] * z3 + gz[2, 0] * w0 + gz[2, 1] * w1 + gz[2, 2] * w2 + gz[2, 3] * w3
+            xs[3, l] = lam[3, 0] * z2 + lam[3, 1] * z3 + gz[3, 0] * w0 + gz[3, 1] * w1 + gz[3, 2] * w2 + gz[3, 3] * w3
+            xs[4, l] = lam[4, 0] * z4 + lam[4, 1] * z5 + gz[4, 0] * w0 + gz[4, 1] * w1 + gz[4, 2] * w2 + gz[4, 3] * w3
+            xs[5, l] = lam[5, 0] * z4 + lam[5, 1] * z5 + gz[5, 0] * w0 + gz[5, 1] * w1 + gz[5, 2] * w2 + gz[5, 3] * w3
+            xs[6, l] = lam[6, 0] * z6 + lam[6, 1] * z7 + gz[6, 0] * w0 + gz[6, 1] * w1 + gz[6, 2] * w2 + gz[6, 3] * w3
+            xs[7, l] = lam[7, 0] * z6 + lam[7, 1] * z7 + gz[7, 0] * w0 + gz[7, 1] * w1 + gz[7, 2] * w2 + gz[7, 3] * w3
+            xs[8, l] = lam[8, 0] * z8 + lam[8, 1] * z9 + gz[8, 0] * w0 + gz[8, 1] * w1 + gz[8, 2] * w2 + gz[8, 3] * w3
+            xs[9, l] = lam[9, 0] * z8 + lam[9, 1] * z9 + gz[9, 0] * w0 + gz[9, 1] * w1 + gz[9, 2] * w2 + gz[9, 3] * w3
+            xs[10, l] = lam[10, 0] * z10 + lam[10, 1] * z11 + gz[10, 0] * w0 + gz[10, 1] * w1 + gz[10, 2] * w2 + gz[10, 3] * w3
+            xs[11, l] = lam[11, 0] * z10 + lam[11, 1] * z11 + gz[11, 0] * w0 + gz[11, 1] * w1 + gz[11, 2] * w2 + gz[11, 3] * w3
+            xs[12, l] = lam[12, 0] * z12 + lam[12, 1] * z13 + gz[12, 0] * w0 + gz[12, 1] * w1 + gz[12, 2] * w2 + gz[12, 3] * w3
+            xs[13, l] = lam[13, 0] * z12 + lam[13, 1] * z13 + gz[13, 0] * w0 + gz[13, 1] * w1 + gz[13, 2] * w2 + gz[13, 3] * w3
+            xs[14, l] = lam[14, 0] * z14 + lam[14, 1] * z15 + gz[14, 0] * w0 + gz[14, 1] * w1 + gz[14, 2] * w2 + gz[14, 3] * w3
+            xs[15, l] = lam[15, 0] * z14 + lam[15, 1] * z15 + gz[15, 0] * w0 + gz[15, 1] * w1 + gz[15, 2] * w2 + gz[15, 3] * w3
+            xs[16, l] = lam[16, 0] * z16 + lam[16, 1] * z17 + gz[16, 0] * w0 + gz[16, 1] * w1 + gz[16, 2] * w2 + gz[16, 3] * w3
+            xs[17, l] = lam[17, 0] * z16 + lam[17, 1] * z17 + gz[17, 0] * w0 + gz[17, 1] * w1 + gz[17, 2] * w2 + gz[17, 3] * w3
+            xs[18, l] = lam[18, 0] * z18 + lam[18, 1] * z19 + gz[18, 0] * w0 + gz[18, 1] * w1 + gz[18, 2] * w2 + gz[18, 3] * w3
+            xs[19, l] = lam[19, 0] * z18 + lam[19, 1] * z19 + gz[19, 0] * w0 + gz[19, 1] * w1 + gz[19, 2] * w2 + gz[19, 3] * w3
+            xs[20, l] = lam[20, 0] * z20 + lam[20, 1] * z21 + gz[20, 0] * w0 + gz[20, 1] * w1 + gz[20, 2] * w2 + gz[20, 3] * w3
+            xs[21, l] = lam[21, 0] * z20 + lam[21, 1] * z21 + gz[21, 0] * w0 + gz[21, 1] * w1 + gz[21, 2] * w2 + gz[21, 3] * w3
+            xs[22, l] = lam[22, 0] * z22 + lam[22, 1] * z23 + gz[22, 0] * w0 + gz[22, 1] * w1 + gz[22, 2] * w2 + gz[22, 3] * w3
+            xs[23, l] = lam[23, 0] * z22 + lam[23, 1] * z23 + gz[23, 0] * w0 + gz[23, 1] * w1 + gz[23, 2] * w2 + gz[23, 3] * w3
+            xs[24, l] = lam[24, 0] * z24 + lam[24, 1] * z25 + gz[24, 0] * w0 + gz[24, 1] * w1 + gz[24, 2] * w2 + gz[24, 3] * w3
+            xs[25, l] = lam[25, 0] * z24 + lam[25, 1] * z25 + gz[25, 0] * w0 + gz[25, 1] * w1 + gz[25, 2] * w2 + gz[25, 3] * w3
+            xs[26, l] = lam[26, 0] * z26 + lam[26, 1] * z27 + gz[26, 0] * w0 + gz[26, 1] * w1 + gz[26, 2] * w2 + gz[26, 3] * w3
+            xs[27, l] = lam[27, 0] * z26 + lam[27, 1] * z27 + gz[27, 0] * w0 + gz[27, 1] * w1 + gz[27, 2] * w2 + gz[27, 3] * w3
+            xs[28, l] = lam[28, 0] * z28 + lam[28, 1] * z29 + gz[28, 0] * w0 + gz[28, 1] * w1 + gz[28, 2] * w2 + gz[28, 3] * w3
+            xs[29, l] = lam[29, 0] * z28 + lam[29, 1] * z29 + gz[29, 0] * w0 + gz[29, 1] * w1 + gz[29, 2] * w2 + gz[29, 3] * w3
+        if want_out:
+            for i in range(ny):
+                for l in range(LANES):
+                    out[k, i, l0 + l] = ys[i, l]
+    _read_inputs(u, eta, offs, n_steps, l0)
+    _from_modal(ws, xs, t, g1, u)
+    for i in range(30):
+        for l in range(LANES):
+            xs[i, l] = ws[i, l]
+    if want_vmax:
+        for l in range(LANES):
+            vmax[0, l0 + l] = vm0[l]; vmax[1, l0 + l] = vm1[l]
+    for i in range(30):
+        for l in range(LANES):
+            x[i, l0 + l] = xs[i, l]
+    for i in range(ny):
+        for l in range(LANES):
+            sumsq[i, l0 + l] = sq[i, l]
+
+
+@njit(**_PJIT)
+def vx_exact_modal_coach_y32_no_yaw_dampers(x, eta, offs, n_steps, lam, gz, t, tinv, g1, ct, dw, out, states, sumsq, vmax, want_out, want_states, want_vmax, wy, wyd, wpsi, inv_v):
+    """Exact (first-order-hold) steps of a vehicle of 30 states and 4 inputs in modal coordinates.
+
+    w = x - g1 u = t z, z+ = lam z + gz u_k (lam (30, 2): row i of the 2x2 block of i), y = ct z + dw u_k,
+    u_k[j] = eta[k + offs[j]]; ct, dw padded to a multiple of 3 rows. As
+    :func:`simulator.engine._kernels.exact_modal_chunk` for K inputs.
+    """
+    for blk in prange(x.shape[1] // LANES):
+        _vx_exact_modal_coach_y32_no_yaw_dampers_block(np.int64(blk), x, eta, offs, n_steps, lam, gz, t, tinv, g1, ct, dw, out, states, sumsq, vmax, want_out, want_states, want_vmax, wy, wyd, wpsi, inv_v)
+
+
+@njit(**_JIT)
+def _vx_rk4_coach_y32_no_yaw_dampers_block(blk, x, eta, offs, n_steps, a, b, c, d, dt, out, states, sumsq, vmax, want_out, want_states, want_vmax, wy, wyd, wpsi, inv_v):
+    """One block of LANES lanes of :func:`vx_rk4_coach_y32_no_yaw_dampers`."""
+    l0 = blk * LANES
+    ny = sumsq.shape[0]
+    ng = -(-ny // 3)
+    xs = np.empty((30, LANES))
+    ws = np.empty((30, LANES))
+    u = np.empty((4, LANES))
+    ys = np.empty((ng * 3, LANES))
+    sq = np.zeros((ng * 3, LANES))
+    for i in range(30):
+        for l in range(LANES):
+            xs[i, l] = x[i, l0 + l]
+    for i in range(ny):
+        for l in range(LANES):
+            sq[i, l] = sumsq[i, l0 + l]
+    vm0 = np.zeros(LANES)
+    vm1 = np.zeros(LANES)
+    if want_vmax:
+        for l in range(LANES):
+            vm0[l] = vmax[0, l0 + l]; vm1[l] = vmax[1, l0 + l]
+    uh = np.empty((4, LANES))
+    u1 = np.empty((4, LANES))
+    h = dt; h2 = 0.5 * dt; h6 = dt / 6.0
+    ry0 = wy[0]; rv0 = wyd[0]; rp0 = wpsi[0]; ry1 = wy[1]; rv1 = wyd[1]; rp1 = wpsi[1]; ry2 = wy[2]; rv2 = wyd[2]; rp2 = wpsi[2]; ry3 = wy[3]; rv3 = wyd[3]; rp3 = wpsi[3]
+    for k in range(n_steps):
+        _read_inputs(u, eta, offs, 2 * k, l0)
+        _read_inputs(uh, eta, offs, 2 * k + 1, l0)
+        _read_inputs(u1, eta, offs, 2 * k + 2, l0)
+        if want_states:
+            for i in range(30):
+                for l in range(LANES):
+                    states[k, i, l0 + l] = xs[i, l]
+        if want_vmax:
+            for l in range(LANES):
+                dv = abs(xs[ry0, l] - u[0, l])
+                vm0[l] = dv if dv > vm0[l] else vm0[l]
+                dv = abs((xs[rv0, l]) * inv_v - (xs[rp0, l]))
+                vm1[l] = dv if dv > vm1[l] else vm1[l]
+                dv = abs(xs[ry1, l] - u[1, l])
+                vm0[l] = dv if dv > vm0[l] else vm0[l]
+                dv = abs((xs[rv1, l]) * inv_v - (xs[rp1, l]))
+                vm1[l] = dv if dv > vm1[l] else vm1[l]
+                dv = abs(xs[ry2, l] - u[2, l])
+                vm0[l] = dv if dv > vm0[l] else vm0[l]
+                dv = abs((xs[rv2, l]) * inv_v - (xs[rp2, l]))
+                vm1[l] = dv if dv > vm1[l] else vm1[l]
+                dv = abs(xs[ry3, l] - u[3, l])
+                vm0[l] = dv if dv > vm0[l] else vm0[l]
+                dv = abs((xs[rv3, l]) * inv_v - (xs[rp3, l]))
+                vm1[l] = dv if dv > vm1[l] else vm1[l]
+        for g in range(ng):
+            r0 = 3 * g
+            for l in range(LANES):
+                v0 = xs[0, l]; v1 = xs[1, l]; v2 = xs[2, l]; v3 = xs[3, l]; v4 = xs[4, l]; v5 = xs[5, l]; v6 = xs[6, l]; v7 = xs[7, l]; v8 = xs[8, l]; v9 = xs[9, l]; v10 = xs[10, l]; v11 = xs[11, l]; v12 = xs[12, l]; v13 = xs[13, l]; v14 = xs[14, l]; v15 = xs[15, l]; v16 = xs[16, l]; v17 = xs[17, l]; v18 = xs[18, l]; v19 = xs[19, l]; v20 = xs[20, l]; v21 = xs[21, l]; v22 = xs[22, l]; v23 = xs[23, l]; v24 = xs[24, l]; v25 = xs[25, l]; v26 = xs[26, l]; v27 = xs[27, l]; v28 = xs[28, l]; v29 = xs[29, l]
+                w0 = u[0, l]; w1 = u[1, l]; w2 = u[2, l]; w3 = u[3, l]
+                o0 = c[r0 + 0, 0] * v0 + c[r0 + 0, 1] * v1 + c[r0 + 0, 2] * v2 + c[r0 + 0, 3] * v3 + c[r0 + 0, 4] * v4 + c[r0 + 0, 5] * v5 + c[r0 + 0, 6] * v6 + c[r0 + 0, 7] * v7 + c[r0 + 0, 8] * v8 + c[r0 + 0, 9] * v9 + c[r0 + 0, 10] * v10 + c[r0 + 0, 11] * v11 + c[r0 + 0, 12] * v12 + c[r0 + 0, 13] * v13 + c[r0 + 0, 14] * v14 + c[r0 + 0, 15] * v15 + c[r0 + 0, 16] * v16 + c[r0 + 0, 17] * v17 + c[r0 + 0, 18] * v18 + c[r0 + 0, 19] * v19 + c[r0 + 0, 20] * v20 + c[r0 + 0, 21] * v21 + c[r0 + 0, 22] * v22 + c[r0 + 0, 23] * v23 + c[r0 + 0, 24] * v24 + c[r0 + 0, 25] * v25 + c[r0 + 0, 26] * v26 + c[r0 + 0, 27] * v27 + c[r0 + 0, 28] * v28 + c[r0 + 0, 29] * v29 + d[r0 + 0, 0] * w0 + d[r0 + 0, 1] * w1 + d[r0 + 0, 2] * w2 + d[r0 + 0, 3] * w3
+                o1 = c[r0 + 1, 0] * v0 + c[r0 + 1, 1] * v1 + c[r0 + 1, 2] * v2 + c[r0 + 1, 3] * v3 + c[r0 + 1, 4] * v4 + c[r0 + 1, 5] * v5 + c[r0 + 1, 6] * v6 + c[r0 + 1, 7] * v7 + c[r0 + 1, 8] * v8 + c[r0 + 1, 9] * v9 + c[r0 + 1, 10] * v10 + c[r0 + 1, 11] * v11 + c[r0 + 1, 12] * v12 + c[r0 + 1, 13] * v13 + c[r0 + 1, 14] * v14 + c[r0 + 1, 15] * v15 + c[r0 + 1, 16] * v16 + c[r0 + 1, 17] * v17 + c[r0 + 1, 18] * v18 + c[r0 + 1, 19] * v19 + c[r0 + 1, 20] * v20 + c[r0 + 1, 21] * v21 + c[r0 + 1, 22] * v22 + c[r0 + 1, 23] * v23 + c[r0 + 1, 24] * v24 + c[r0 + 1, 25] * v25 + c[r0 + 1, 26] * v26 + c[r0 + 1, 27] * v27 + c[r0 + 1, 28] * v28 + c[r0 + 1, 29] * v29 + d[r0 + 1, 0] * w0 + d[r0 + 1, 1] * w1 + d[r0 + 1, 2] * w2 + d[r0 + 1, 3] * w3
+                o2 = c[r0 + 2, 0] * v0 + c[r0 + 2, 1] * v1 + c[r0 + 2, 2] * v2 + c[r0 + 2, 3] * v3 + c[r0 + 2, 4] * v4 + c[r0 + 2, 5] * v5 + c[r0 + 2, 6] * v6 + c[r0 + 2, 7] * v7 + c[r0 + 2, 8] * v8 + c[r0 + 2, 9] * v9 + c[r0 + 2, 10] * v10 + c[r0 + 2, 11] * v11 + c[r0 + 2, 12] * v12 + c[r0 + 2, 13] * v13 + c[r0 + 2, 14] * v14 + c[r0 + 2, 15] * v15 + c[r0 + 2, 16] * v16 + c[r0 + 2, 17] * v17 + c[r0 + 2, 18] * v18 + c[r0 + 2, 19] * v19 + c[r0 + 2, 20] * v20 + c[r0 + 2, 21] * v21 + c[r0 + 2, 22] * v22 + c[r0 + 2, 23] * v23 + c[r0 + 2, 24] * v24 + c[r0 + 2, 25] * v25 + c[r0 + 2, 26] * v26 + c[r0 + 2, 27] * v27 + c[r0 + 2, 28] * v28 + c[r0 + 2, 29] * v29 + d[r0 + 2, 0] * w0 + d[r0 + 2, 1] * w1 + d[r0 + 2, 2] * w2 + d[r0 + 2, 3] * w3
+                ys[r0 + 0, l] = o0
+                sq[r0 + 0, l] += o0 * o0
+                ys[r0 + 1, l] = o1
+                sq[r0 + 1, l] += o1 * o1
+                ys[r0 + 2, l] = o2
+                sq[r0 + 2, l] += o2 * o2
+        for l in range(LANES):
+            x0 = xs[0, l]; x1 = xs[1, l]; x2 = xs[2, l]; x3 = xs[3, l]; x4 = xs[4, l]; x5 = xs[5, l]; x6 = xs[6, l]; x7 = xs[7, l]; x8 = xs[8, l]; x9 = xs[9, l]; x10 = xs[10, l]; x11 = xs[11, l]; x12 = xs[12, l]; x13 = xs[13, l]; x14 = xs[14, l]; x15 = xs[15, l]; x16 = xs[16, l]; x17 = xs[17, l]; x18 = xs[18, l]; x19 = xs[19, l]; x20 = xs[20, l]; x21 = xs[21, l]; x22 = xs[22, l]; x23 = xs[23, l]; x24 = xs[24, l]; x25 = xs[25, l]; x26 = xs[26, l]; x27 = xs[27, l]; x28 = xs[28, l]; x29 = xs[29, l]
+            u0_0 = u[0, l]; u0_1 = u[1, l]; u0_2 = u[2, l]; u0_3 = u[3, l]
+            uh_0 = uh[0, l]; uh_1 = uh[1, l]; uh_2 = uh[2, l]; uh_3 = uh[3, l]
+            u1_0 = u1[0, l]; u1_1 = u1[1, l]; u1_2 = u1[2, l]; u1_3 = u1[3, l]
+            k1_0 = a[0, 15] * x15
+            k1_1 = a[1, 16] * x16
+            k1_2 = a[2, 17] * x17
+            k1_3 = a[3, 18] * x18
+            k1_4 = a[4, 19] * x19
+            k1_5 = a[5, 20] * x20
+            k1_6 = a[6, 21] * x21
+            k1_7 = a[7, 22] * x22
+            k1_8 = a[8, 23] * x23
+            k1_9 = a[9, 24] * x24
+            k1_10 = a[10, 25] * x25
+            k1_11 = a[11, 26] * x26
+            k1_12 = a[12, 27] * x27
+            k1_13 = a[13, 28] * x28
+            k1_14 = a[14, 29] * x29
+            k1_15 = a[15, 0] * x0 + a[15, 2] * x2 + a[15, 3] * x3 + a[15, 5] * x5 + a[15, 15] * x15 + a[15, 17] * x17 + a[15, 18] * x18 + a[15, 20] * x20
+            k1_16 = a[16, 1] * x1 + a[16, 3] * x3 + a[16, 4] * x4 + a[16, 5] * x5 + a[16, 6] * x6 + a[16, 16] * x16 + a[16, 18] * x18 + a[16, 20] * x20
+            k1_17 = a[17, 0] * x0 + a[17, 2] * x2 + a[17, 3] * x3 + a[17, 5] * x5 + a[17, 15] * x15 + a[17, 17] * x17 + a[17, 18] * x18 + a[17, 20] * x20
+            k1_18 = a[18, 0] * x0 + a[18, 1] * x1 + a[18, 2] * x2 + a[18, 3] * x3 + a[18, 7] * x7 + a[18, 9] * x9 + a[18, 15] * x15 + a[18, 16] * x16 + a[18, 17] * x17 + a[18, 18] * x18 + a[18, 22] * x22 + a[18, 24] * x24
+            k1_19 = a[19, 1] * x1 + a[19, 4] * x4 + a[19, 7] * x7 + a[19, 8] * x8 + a[19, 9] * x9 + a[19, 10] * x10 + a[19, 19] * x19 + a[19, 22] * x22 + a[19, 23] * x23 + a[19, 24] * x24 + a[19, 25] * x25
+            k1_20 = a[20, 0] * x0 + a[20, 1] * x1 + a[20, 2] * x2 + a[20, 5] * x5 + a[20, 11] * x11 + a[20, 13] * x13 + a[20, 15] * x15 + a[20, 16] * x16 + a[20, 17] * x17 + a[20, 20] * x20 + a[20, 26] * x26 + a[20, 28] * x28
+            k1_21 = a[21, 1] * x1 + a[21, 6] * x6 + a[21, 11] * x11 + a[21, 12] * x12 + a[21, 13] * x13 + a[21, 14] * x14 + a[21, 21] * x21 + a[21, 26] * x26 + a[21, 27] * x27 + a[21, 28] * x28 + a[21, 29] * x29
+            k1_22 = a[22, 3] * x3 + a[22, 4] * x4 + a[22, 7] * x7 + a[22, 8] * x8 + a[22, 18] * x18 + a[22, 19] * x19 + a[22, 22] * x22
+            k1_23 = a[23, 4] * x4 + a[23, 7] * x7 + a[23, 8] * x8 + a[23, 19] * x19 + a[23, 23] * x23 + b[23, 0] * u0_0
+            k1_24 = a[24, 3] * x3 + a[24, 4] * x4 + a[24, 9] * x9 + a[24, 10] * x10 + a[24, 18] * x18 + a[24, 19] * x19 + a[24, 24] * x24
+            k1_25 = a[25, 4] * x4 + a[25, 9] * x9 + a[25, 10] * x10 + a[25, 19] * x19 + a[25, 25] * x25 + b[25, 1] * u0_1
+            k1_26 = a[26, 5] * x5 + a[26, 6] * x6 + a[26, 11] * x11 + a[26, 12] * x12 + a[26, 20] * x20 + a[26, 21] * x21 + a[26, 26] * x26
+            k1_27 = a[27, 6] * x6 + a[27, 11] * x11 + a[27, 12] * x12 + a[27, 21] * x21 + a[27, 27] * x27 + b[27, 2] * u0_2
+            k1_28 = a[28, 5] * x5 + a[28, 6] * x6 + a[28, 13] * x13 + a[28, 14] * x14 + a[28, 20] * x20 + a[28, 21] * x21 + a[28, 28] * x28
+            k1_29 = a[29, 6] * x6 + a[29, 13] * x13 + a[29, 14] * x14 + a[29, 21] * x21 + a[29, 29] * x29 + b[29, 3] * u0_3
+            X2_0 = x0 + h2 * k1_0
+            X2_1 = x1 + h2 * k1_1
+            X2_2 = x2 + h2 * k1_2
+            X2_3 = x3 + h2 * k1_3
+            X2_4 = x4 + h2 * k1_4
+            X2_5 = x5 + h2 * k1_5
+            X2_6 = x6 + h2 * k1_6
+            X2_7 = x7 + h2 * k1_7
+            X2_8 = x8 + h2 * k1_8
+            X2_9 = x9 + h2 * k1_9
+            X2_10 = x10 + h2 * k1_10
+            X2_11 = x11 + h2 * k1_11
+            X2_12 = x12 + h2 * k1_12
+            X2_13 = x13 + h2 * k1_13
+            X2_14 = x14 + h2 * k1_14
+            X2_15 = x15 + h2 * k1_15
+            X2_16 = x16 + h2 * k1_16
+            X2_17 = x17 + h2 * k1_17
+            X2_18 = x18 + h2 * k1_18
+            X2_19 = x19 + h2 * k1_19
+            X2_20 = x20 + h2 * k1_20
+            X2_21 = x21 + h2 * k1_21
+            X2_22 = x22 + h2 * k1_22
+            X2_23 = x23 + h2 * k1_23
+            X2_24 = x24 + h2 * k1_24
+            X2_25 = x25 + h2 * k1_25
+            X2_26 = x26 + h2 * k1_26
+            X2_27 = x27 + h2 * k1_27
+            X2_28 = x28 + h2 * k1_28
+            X2_29 = x29 + h2 * k1_29
+            k2_0 = a[0, 15] * X2_15
+            k2_1 = a[1, 16] * X2_16
+            k2_2 = a[2, 17] * X2_17
+            k2_3 = a[3, 18] * X2_18
+            k2_4 = a[4, 19] * X2_19
+            k2_5 = a[5, 20] * X2_20
+            k2_6 = a[6, 21] * X2_21
+            k2_7 = a[7, 22] * X2_22
+            k2_8 = a[8, 23] * X2_23
+            k2_9 = a[9, 24] * X2_24
+            k2_10 = a[10, 25] * X2_25
+            k2_11 = a[11, 26] * X2_26
+            k2_12 = a[12, 27] * X2_27
+            k2_13 = a[13, 28] * X2_28
+            k2_14 = a[14, 29] * X2_29
+            k2_15 = a[15, 0] * X2_0 + a[15, 2] * X2_2 + a[15, 3] * X2_3 + a[15, 5] * X2_5 + a[15, 15] * X2_15 + a[15, 17] * X2_17 + a[15, 18] * X2_18 + a[15, 20] * X2_20
+            k2_16 = a[16, 1] * X2_1 + a[16, 3] * X2_3 + a[16, 4] * X2_4 + a[16, 5] * X2_5 + a[16, 6] * X2_6 + a[16, 16] * X2_16 + a[16, 18] * X2_18 + a[16, 20] * X2_20
+            k2_17 = a[17, 0] * X2_0 + a[17, 2] * X2_2 + a[17, 3] * X2_3 + a[17, 5] * X2_5 + a[17, 15] * X2_15 + a[17, 17] * X2_17 + a[17, 18] * X2_18 + a[17, 20] * X2_20
+            k2_18 = a[18, 0] * X2_0 + a[18, 1] * X2_1 + a[18, 2] * X2_2 + a[18, 3] * X2_3 + a[18, 7] * X2_7 + a[18, 9] * X2_9 + a[18, 15] * X2_15 + a[18, 16] * X2_16 + a[18, 17] * X2_17 + a[18, 18] * X2_18 + a[18, 22] * X2_22 + a[18, 24] * X2_24
+            k2_19 = a[19, 1] * X2_1 + a[19, 4] * X2_4 + a[19, 7] * X2_7 + a[19, 8] * X2_8 + a[19, 9] * X2_9 + a[19, 10] * X2_10 + a[19, 19] * X2_19 + a[19, 22] * X2_22 + a[19, 23] * X2_23 + a[19, 24] * X2_24 + a[19, 25] * X2_25
+            k2_20 = a[20, 0] * X2_0 + a[20, 1] * X2_1 + a[20, 2] * X2_2 + a[20, 5] * X2_5 + a[20, 11] * X2_11 + a[20, 13] * X2_13 + a[20, 15] * X2_15 + a[20, 16] * X2_16 + a[20, 17] * X2_17 + a[20, 20] * X2_20 + a[20, 26] * X2_26 + a[20, 28] * X2_28
+            k2_21 = a[21, 1] * X2_1 + a[21, 6] * X2_6 + a[21, 11] * X2_11 + a[21, 12] * X2_12 + a[21, 13] * X2_13 + a[21, 14] * X2_14 + a[21, 21] * X2_21 + a[21, 26] * X2_26 + a[21, 27] * X2_27 + a[21, 28] * X2_28 + a[21, 29] * X2_29
+            k2_22 = a[22, 3] * X2_3 + a[22, 4] * X2_4 + a[22, 7] * X2_7 + a[22, 8] * X2_8 + a[22, 18] * X2_18 + a[22, 19] * X2_19 + a[22, 22] * X2_22
+            k2_23 = a[23, 4] * X2_4 + a[23, 7] * X2_7 + a[23, 8] * X2_8 + a[23, 19] * X2_19 + a[23, 23] * X2_23 + b[23, 0] * uh_0
+            k2_24 = a[24, 3] * X2_3 + a[24, 4] * X2_4 + a[24, 9] * X2_9 + a[24, 10] * X2_10 + a[24, 18] * X2_18 + a[24, 19] * X2_19 + a[24, 24] * X2_24
+            k2_25 = a[25, 4] * X2_4 + a[25, 9] * X2_9 + a[25, 10] * X2_10 + a[25, 19] * X2_19 + a[25, 25] * X2_25 + b[25, 1] * uh_1
+            k2_26 = a[26, 5] * X2_5 + a[26, 6] * X2_6 + a[26, 11] * X2_11 + a[26, 12] * X2_12 + a[26, 20] * X2_20 + a[26, 21] * X2_21 + a[26, 26] * X2_26
+            k2_27 = a[27, 6] * X2_6 + a[27, 11] * X2_11 + a[27, 12] * X2_12 + a[27, 21] * X2_21 + a[27, 27] * X2_27 + b[27, 2] * uh_2
+            k2_28 = a[28, 5] * X2_5 + a[28, 6] * X2_6 + a[28, 13] * X2_13 + a[28, 14] * X2_14 + a[28, 20] * X2_20 + a[28, 21] * X2_21 + a[28, 28] * X2_28
+            k2_29 = a[29, 6] * X2_6 + a[29, 13] * X2_13 + a[29, 14] * X2_14 + a[29, 21] * X2_21 + a[29, 29] * X2_29 + b[29, 3] * uh_3
+            X3_0 = x0 + h2 * k2_0
+            X3_1 = x1 + h2 * k2_1
+            X3_2 = x2 + h2 * k2_2
+            X3_3 = x3 + h2 * k2_3
+            X3_4 = x4 + h2 * k2_4
+            X3_5 = x5 + h2 * k2_5
+            X3_6 = x6 + h2 * k2_6
+            X3_7 = x7 + h2 * k2_7
+            X3_8 = x8 + h2 * k2_8
+            X3_9 = x9 + h2 * k2_9
+            X3_10 = x10 + h2 * k2_10
+            X3_11 = x11 + h2 * k2_11
+            X3_12 = x12 + h2 * k2_12
+            X3_13 = x13 + h2 * k2_13
+            X3_14 = x14 + h2 * k2_14
+            X3_15 = x15 + h2 * k2_15
+            X3_16 = x16 + h2 * k2_16
+            X3_17 = x17 + h2 * k2_17
+            X3_18 = x18 + h2 * k2_18
+            X3_19 = x19 + h2 * k2_19
+            X3_20 = x20 + h2 * k2_20
+            X3_21 = x21 + h2 * k2_21
+            X3_22 = x22 + h2 * k2_22
+            X3_23 = x23 + h2 * k2_23
+            X3_24 = x24 + h2 * k2_24
+            X3_25 = x25 + h2 * k2_25
+            X3_26 = x26 + h2 * k2_26
+            X3_27 = x27 + h2 * k2_27
+            X3_28 = x28 + h2 * k2_28
+            X3_29 = x29 + h2 * k2_29
+            k3_0 = a[0, 15] * X3_15
+            k3_1 = a[1, 16] * X3_16
+            k3_2 = a[2, 17] * X3_17
+            k3_3 = a[3, 18] * X3_18
+            k3_4 = a[4, 19] * X3_19
+            k3_5 = a[5, 20] * X3_20
+            k3_6 = a[6, 21] * X3_21
+            k3_7 = a[7, 22] * X3_22
+            k3_8 = a[8, 23] * X3_23
+            k3_9 = a[9, 24] * X3_24
+            k3_10 = a[10, 25] * X3_25
+            k3_11 = a[11, 26] * X3_26
+            k3_12 = a[12, 27] * X3_27
+            k3_13 = a[13, 28] * X3_28
+            k3_14 = a[14, 29] * X3_29
+            k3_15 = a[15, 0] * X3_0 + a[15, 2] * X3_2 + a[15, 3] * X3_3 + a[15, 5] * X3_5 + a[15, 15] * X3_15 + a[15, 17] * X3_17 + a[15, 18] * X3_18 + a[15, 20] * X3_20
+            k3_16 = a[16, 1] * X3_1 + a[16, 3] * X3_3 + a[16, 4] * X3_4 + a[16, 5] * X3_5 + a[16, 6] * X3_6 + a[16, 16] * X3_16 + a[16, 18] * X3_18 + a[16, 20] * X3_20
+            k3_17 = a[17, 0] * X3_0 + a[17, 2] * X3_2 + a[17, 3] * X3_3 + a[17, 5] * X3_5 + a[17, 15] * X3_15 + a[17, 17] * X3_17 + a[17, 18] * X3_18 + a[17, 20] * X3_20
+            k3_18 = a[18, 0] * X3_0 + a[18, 1] * X3_1 + a[18, 2] * X3_2 + a[18, 3] * X3_3 + a[18, 7] * X3_7 + a[18, 9] * X3_9 + a[18, 15] * X3_15 + a[18, 16] * X3_16 + a[18, 17] * X3_17 + a[18, 18] * X3_18 + a[18, 22] * X3_22 + a[18, 24] * X3_24
+            k3_19 = a[19, 1] * X3_1 + a[19, 4] * X3_4 + a[19, 7] * X3_7 + a[19, 8] * X3_8 + a[19, 9] * X3_9 + a[19, 10] * X3_10 + a[19, 19] * X3_19 + a[19, 22] * X3_22 + a[19, 23] * X3_23 + a[19, 24] * X3_24 + a[19, 25] * X3_25
+            k3_20 = a[20, 0] * X3_0 + a[20, 1] * X3_1 + a[20, 2] * X3_2 + a[20, 5] * X3_5 + a[20, 11] * X3_11 + a[20, 13] * X3_13 + a[20, 15] * X3_15 + a[20, 16] * X3_16 + a[20, 17] * X3_17 + a[20, 20] * X3_20 + a[20, 26] * X3_26 + a[20, 28] * X3_28
+            k3_21 = a[21, 1] * X3_1 + a[21, 6] * X3_6 + a[21, 11] * X3_11 + a[21, 12] * X3_12 + a[21, 13] * X3_13 + a[21, 14] * X3_14 + a[21, 21] * X3_21 + a[21, 26] * X3_26 + a[21, 27] * X3_27 + a[21, 28] * X3_28 + a[21, 29] * X3_29
+            k3_22 = a[22, 3] * X3_3 + a[22, 4] * X3_4 + a[22, 7] * X3_7 + a[22, 8] * X3_8 + a[22, 18] * X3_18 + a[22, 19] * X3_19 + a[22, 22] * X3_22
+            k3_23 = a[23, 4] * X3_4 + a[23, 7] * X3_7 + a[23, 8] * X3_8 + a[23, 19] * X3_19 + a[23, 23] * X3_23 + b[23, 0] * uh_0
+            k3_24 = a[24, 3] * X3_3 + a[24, 4] * X3_4 + a[24, 9] * X3_9 + a[24, 10] * X3_10 + a[24, 18] * X3_18 + a[24, 19] * X3_19 + a[24, 24] * X3_24
+            k3_25 = a[25, 4] * X3_4 + a[25, 9] * X3_9 + a[25, 10] * X3_10 + a[25, 19] * X3_19 + a[25, 25] * X3_25 + b[25, 1] * uh_1
+            k3_26 = a[26, 5] * X3_5 + a[26, 6] * X3_6 + a[26, 11] * X3_11 + a[26, 12] * X3_12 + a[26, 20] * X3_20 + a[26, 21] * X3_21 + a[26, 26] * X3_26
+            k3_27 = a[27, 6] * X3_6 + a[27, 11] * X3_11 + a[27, 12] * X3_12 + a[27, 21] * X3_21 + a[27, 27] * X3_27 + b[27, 2] * uh_2
+            k3_28 = a[28, 5] * X3_5 + a[28, 6] * X3_6 + a[28, 13] * X3_13 + a[28, 14] * X3_14 + a[28, 20] * X3_20 + a[28, 21] * X3_21 + a[28, 28] * X3_28
+            k3_29 = a[29, 6] * X3_6 + a[29, 13] * X3_13 + a[29, 14] * X3_14 + a[29, 21] * X3_21 + a[29, 29] * X3_29 + b[29, 3] * uh_3
+            X4_0 = x0 + h * k3_0
+            X4_1 = x1 + h * k3_1
+            X4_2 = x2 + h * k3_2
+            X4_3 = x3 + h * k3_3
+            X4_4 = x4 + h * k3_4
+            X4_5 = x5 + h * k3_5
+            X4_6 = x6 + h * k3_6
+            X4_7 = x7 + h * k3_7
+            X4_8 = x8 + h * k3_8
+            X4_9 = x9 + h * k3_9
+            X4_10 = x10 + h * k3_10
+            X4_11 = x11 + h * k3_11
+            X4_12 = x12 + h * k3_12
+            X4_13 = x13 + h * k3_13
+            X4_14 = x14 + h * k3_14
+            X4_15 = x15 + h * k3_15
+            X4_16 = x16 + h * k3_16
+            X4_17 = x17 + h * k3_17
+            X4_18 = x18 + h * k3_18
+            X4_19 = x19 + h * k3_19
+            X4_20 = x20 + h * k3_20
+            X4_21 = x21 + h * k3_21
+            X4_22 = x22 + h * k3_22
+            X4_23 = x23 + h * k3_23
+            X4_24 = x24 + h * k3_24
+            X4_25 = x25 + h * k3_25
+            X4_26 = x26 + h * k3_26
+            X4_27 = x27 + h * k3_27
+            X4_28 = x28 + h * k3_28
+            X4_29 = x29 + h * k3_29
+            k4_0 = a[0, 15] * X4_15
+            k4_1 = a[1, 16] * X4_16
+            k4_2 = a[2, 17] * X4_17
+            k4_3 = a[3, 18] * X4_18
+            k4_4 = a[4, 19] * X4_19
+            k4_5 = a[5, 20] * X4_20
+            k4_6 = a[6, 21] * X4_21
+            k4_7 = a[7, 22] * X4_22
+            k4_8 = a[8, 23] * X4_23
+            k4_9 = a[9, 24] * X4_24
+            k4_10 = a[10, 25] * X4_25
+            k4_11 = a[11, 26] * X4_26
+            k4_12 = a[12, 27] * X4_27
+            k4_13 = a[13, 28] * X4_28
+            k4_14 = a[14, 29] * X4_29
+            k4_15 = a[15, 0] * X4_0 + a[15, 2] * X4_2 + a[15, 3] * X4_3 + a[15, 5] * X4_5 + a[15, 15] * X4_15 + a[15, 17] * X4_17 + a[15, 18] * X4_18 + a[15, 20] * X4_20
+            k4_16 = a[16, 1] * X4_1 + a[16, 3] * X4_3 + a[16, 4] * X4_4 + a[16, 5] * X4_5 + a[16, 6] * X4_6 + a[16, 16] * X4_16 + a[16, 18] * X4_18 + a[16, 20] * X4_20
+            k4_17 = a[17, 0] * X4_0 + a[17, 2] * X4_2 + a[17, 3] * X4_3 + a[17, 5] * X4_5 + a[17, 15] * X4_15 + a[17, 17] * X4_17 + a[17, 18] * X4_18 + a[17, 20] * X4_20
+            k4_18 = a[18, 0] * X4_0 + a[18, 1] * X4_1 + a[18, 2] * X4_2 + a[18, 3] * X4_3 + a[18, 7] * X4_7 + a[18, 9] * X4_9 + a[18, 15] * X4_15 + a[18, 16] * X4_16 + a[18, 17] * X4_17 + a[18, 18] * X4_18 + a[18, 22] * X4_22 + a[18, 24] * X4_24
+            k4_19 = a[19, 1] * X4_1 + a[19, 4] * X4_4 + a[19, 7] * X4_7 + a[19, 8] * X4_8 + a[19, 9] * X4_9 + a[19, 10] * X4_10 + a[19, 19] * X4_19 + a[19, 22] * X4_22 + a[19, 23] * X4_23 + a[19, 24] * X4_24 + a[19, 25] * X4_25
+            k4_20 = a[20, 0] * X4_0 + a[20, 1] * X4_1 + a[20, 2] * X4_2 + a[20, 5] * X4_5 + a[20, 11] * X4_11 + a[20, 13] * X4_13 + a[20, 15] * X4_15 + a[20, 16] * X4_16 + a[20, 17] * X4_17 + a[20, 20] * X4_20 + a[20, 26] * X4_26 + a[20, 28] * X4_28
+            k4_21 = a[21, 1] * X4_1 + a[21, 6] * X4_6 + a[21, 11] * X4_11 + a[21, 12] * X4_12 + a[21, 13] * X4_13 + a[21, 14] * X4_14 + a[21, 21] * X4_21 + a[21, 26] * X4_26 + a[21, 27] * X4_27 + a[21, 28] * X4_28 + a[21, 29] * X4_29
+            k4_22 = a[22, 3] * X4_3 + a[22, 4] * X4_4 + a[22, 7] * X4_7 + a[22, 8] * X4_8 + a[22, 18] * X4_18 + a[22, 19] * X4_19 + a[22, 22] * X4_22
+            k4_23 = a[23, 4] * X4_4 + a[23, 7] * X4_7 + a[23, 8] * X4_8 + a[23, 19] * X4_19 + a[23, 23] * X4_23 + b[23, 0] * u1_0
+            k4_24 = a[24, 3] * X4_3 + a[24, 4] * X4_4 + a[24, 9] * X4_9 + a[24, 10] * X4_10 + a[24, 18] * X4_18 + a[24, 19] * X4_19 + a[24, 24] * X4_24
+            k4_25 = a[25, 4] * X4_4 + a[25, 9] * X4_9 + a[25, 10] * X4_10 + a[25, 19] * X4_19 + a[25, 25] * X4_25 + b[25, 1] * u1_1
+            k4_26 = a[26, 5] * X4_5 + a[26, 6] * X4_6 + a[26, 11] * X4_11 + a[26, 12] * X4_12 + a[26, 20] * X4_20 + a[26, 21] * X4_21 + a[26, 26] * X4_26
+            k4_27 = a[27, 6] * X4_6 + a[27, 11] * X4_11 + a[27, 12] * X4_12 + a[27, 21] * X4_21 + a[27, 27] * X4_27 + b[27, 2] * u1_2
+            k4_28 = a[28, 5] * X4_5 + a[28, 6] * X4_6 + a[28, 13] * X4_13 + a[28, 14] * X4_14 + a[28, 20] * X4_20 + a[28, 21] * X4_21 + a[28, 28] * X4_28
+            k4_29 = a[29, 6] * X4_6 + a[29, 13] * X4_13 + a[29, 14] * X4_14 + a[29, 21] * X4_21 + a[29, 29] * X4_29 + b[29, 3] * u1_3
+            xs[0, l] = x0 + h6 * (k1_0 + 2.0 * k2_0 + 2.0 * k3_0 + k4_0)
+            xs[1, l] = x1 + h6 * (k1_1 + 2.0 * k2_1 + 2.0 * k3_1 + k4_1)
+            xs[2, l] = x2 + h6 * (k1_2 + 2.0 * k2_2 + 2.0 * k3_2 + k4_2)
+            xs[3, l] = x3 + h6 * (k1_3 + 2.0 * k2_3 + 2.0 * k3_3 + k4_3)
+            xs[4, l] = x4 + h6 * (k1_4 + 2.0 * k2_4 + 2.0 * k3_4 + k4_4)
+            xs[5, l] = x5 + h6 * (k1_5 + 2.0 * k2_5 + 2.0 * k3_5 + k4_5)
+            xs[6, l] = x6 + h6 * (k1_6 + 2.0 * k2_6 + 2.0 * k3_6 + k4_6)
+            xs[7, l] = x7 + h6 * (k1_7 + 2.0 * k2_7 + 2.0 * k3_7 + k4_7)
+            xs[8, l] = x8 + h6 * (k1_8 + 2.0 * k2_8 + 2.0 * k3_8 + k4_8)
+            xs[9, l] = x9 + h6 * (k1_9 + 2.0 * k2_9 + 2.0 * k3_9 + k4_9)
+            xs[10, l] = x10 + h6 * (k1_10 + 2.0 * k2_10 + 2.0 * k3_10 + k4_10)
+            xs[11, l] = x11 + h6 * (k1_11 + 2.0 * k2_11 + 2.0 * k3_11 + k4_11)
+            xs[12, l] = x12 + h6 * (k1_12 + 2.0 * k2_12 + 2.0 * k3_12 + k4_12)
+            xs[13, l] = x13 + h6 * (k1_13 + 2.0 * k2_13 + 2.0 * k3_13 + k4_13)
+            xs[14, l] = x14 + h6 * (k1_14 + 2.0 * k2_14 + 2.0 * k3_14 + k4_14)
+            xs[15, l] = x15 + h6 * (k1_15 + 2.0 * k2_15 + 2.0 * k3_15 + k4_15)
+            xs[16, l] = x16 + h6 * (k1_16 + 2.0 * k2_16 + 2.0 * k3_16 + k4_16)
+            xs[17, l] = x17 + h6 * (k1_17 + 2.0 * k2_17 + 2.0 * k3_17 + k4_17)
+            xs[18, l] = x18 + h6 * (k1_18 + 2.0 * k2_18 + 2.0 * k3_18 + k4_18)
+            xs[19, l] = x19 + h6 * (k1_19 + 2.0 * k2_19 + 2.0 * k3_19 + k4_19)
+            xs[20, l] = x20 + h6 * (k1_20 + 2.0 * k2_20 + 2.0 * k3_20 + k4_20)
+            xs[21, l] = x21 + h6 * (k1_21 + 2.0 * k2_21 + 2.0 * k3_21 + k4_21)
+            xs[22, l] = x22 + h6 * (k1_22 + 2.0 * k2_22 + 2.0 * k3_22 + k4_22)
+            xs[23, l] = x23 + h6 * (k1_23 + 2.0 * k2_23 + 2.0 * k3_23 + k4_23)
+            xs[24, l] = x24 + h6 * (k1_24 + 2.0 * k2_24 + 2.0 * k3_24 + k4_24)
+            xs[25, l] = x25 + h6 * (k1_25 + 2.0 * k2_25 + 2.0 * k3_25 + k4_25)
+            xs[26, l] = x26 + h6 * (k1_26 + 2.0 * k2_26 + 2.0 * k3_26 + k4_26)
+            xs[27, l] = x27 + h6 * (k1_27 + 2.0 * k2_27 + 2.0 * k3_27 + k4_27)
+            xs[28, l] = x28 + h6 * (k1_28 + 2.0 * k2_28 + 2.0 * k3_28 + k4_28)
+            xs[29, l] = x29 + h6 * (k1_29 + 2.0 * k2_29 + 2.0 * k3_29 + k4_29)
+        if want_out:
+            for i in range(ny):
+                for l in range(LANES):
+                    out[k, i, l0 + l] = ys[i, l]
+    if want_vmax:
+        for l in range(LANES):
+            vmax[0, l0 + l] = vm0[l]; vmax[1, l0 + l] = vm1[l]
+    for i in range(30):
+        for l in range(LANES):
+            x[i, l0 + l] = xs[i, l]
+    for i in range(ny):
+        for l in range(LANES):
+            sumsq[i, l0 + l] = sq[i, l]
+
+
+@njit(**_PJIT)
+def vx_rk4_coach_y32_no_yaw_dampers(x, eta, offs, n_steps, a, b, c, d, dt, out, states, sumsq, vmax, want_out, want_states, want_vmax, wy, wyd, wpsi, inv_v):
+    """Classical RK4 steps of x' = a x + b u for a vehicle of 30 states and 4 inputs, on the structural
+    non-zeros of a and b (PATTERNS['coach_y32_no_yaw_dampers']); u[j] read at rows 2k, 2k + 1, 2k + 2 plus offs[j];
+    y = c x + d u(t_k) (c, d padded to a multiple of 3 rows)."""
+    for blk in prange(x.shape[1] // LANES):
+        _vx_rk4_coach_y32_no_yaw_dampers_block(np.int64(blk), x, eta, offs, n_steps, a, b, c, d, dt, out, states, sumsq, vmax, want_out, want_states, want_vmax, wy, wyd, wpsi, inv_v)
