@@ -141,6 +141,10 @@ class Chunk:
             self._eta_rear = np.ascontiguousarray(self.kernel.eta("rear").T)
         return self._eta_rear
 
+    def inputs_array(self, names) -> np.ndarray:
+        """(n_r, n_wheelsets, n_k): the inputs ``names`` (``plan.input_names``) as one array [m]."""
+        return np.stack([np.asarray(self.input(n)) for n in names], axis=1)
+
     def input(self, name: str) -> np.ndarray:
         """(n_r, n_k) the alignment under the wheelset of input ``name`` (``eta_front``, ``eta_3``) [m]."""
         if name == "eta_front":
