@@ -944,7 +944,7 @@ def _vehicle_structure(tag: str):
 def _v_outputs(w: _Code, X: list[str], U: str, K: int, carr: str, darr: str, indent: int) -> None:
     """Every output group (rows of c / ct padded to G) at step k from the lane's state X and inputs."""
     n = len(X)
-    w("for g in range(ng):", indent)
+    w("for g in range(1, ng):  # the first group is in the state update's lane loop", indent)
     w(f"r0 = {G} * g", indent + 1)
     w("for l in range(LANES):", indent + 1)
     w("; ".join(f"v{j} = {X[j]}" for j in range(n)), indent + 2)
@@ -956,6 +956,16 @@ def _v_outputs(w: _Code, X: list[str], U: str, K: int, carr: str, darr: str, ind
     for i in range(G):
         w(f"ys[r0 + {i}, l] = o{i}", indent + 2)
         w(f"sq[r0 + {i}, l] += o{i} * o{i}", indent + 2)
+
+
+def _v_first_group(w: _Code, X: list[str], U: list[str], indent: int) -> None:
+    """Outputs 0..G-1 from the lane's state and inputs in registers, hoisted coefficients c{i}_{j}, d{i}_{j}."""
+    for i in range(G):
+        w(f"y{i} = " + _sum([f"c{i}_{j} * {X[j]}" for j in range(len(X))] + [f"d{i}_{j} * {U[j]}"
+                                                                           for j in range(len(U))]), indent)
+    for i in range(G):
+        w(f"ys[{i}, l] = y{i}", indent)
+        w(f"sq[{i}, l] += y{i} * y{i}", indent)
 
 
 def _v_prologue(w: _Code, name: str, args: str, doc: str, n: int, K: int) -> None:
@@ -1003,6 +1013,11 @@ def gen_vehicle_exact_modal(w: _Code, tag: str, n: int, K: int) -> None:
     w("_read_inputs(u, eta, offs, 0, l0)", 1)
     w("_to_modal(xs, ws, tinv, g1, u)", 1)
     w("; ".join(f"ry{j} = wy[{j}]; rv{j} = wyd[{j}]; rp{j} = wpsi[{j}]" for j in range(K)), 1)
+    # the coefficients as scalars once per call (broadcast once: the FMAs take them as memory operands)
+    _hoist(w, "p", "lam", n, 2, 1)
+    _hoist(w, "a", "gz", n, K, 1)
+    _hoist(w, "c", "ct", G, n, 1)
+    _hoist(w, "d", "dw", G, K, 1)
     w("for k in range(n_steps):", 1)
     w("_read_inputs(u, eta, offs, k, l0)", 2)
     w("if want_states and k > 0:", 2)
@@ -1023,9 +1038,10 @@ def gen_vehicle_exact_modal(w: _Code, tag: str, n: int, K: int) -> None:
     w("for l in range(LANES):", 2)
     w("; ".join(f"z{j} = xs[{j}, l]" for j in range(n)), 3)
     w("; ".join(f"w{j} = u[{j}, l]" for j in range(K)), 3)
+    _v_first_group(w, Z, [f"w{j}" for j in range(K)], 3)
     for i in range(n):
         b = 2 * (i // 2)
-        terms = [f"lam[{i}, 0] * z{b}", f"lam[{i}, 1] * z{b + 1}"] + [f"gz[{i}, {j}] * w{j}" for j in range(K)]
+        terms = [f"p{i}_0 * z{b}", f"p{i}_1 * z{b + 1}"] + [f"a{i}_{j} * w{j}" for j in range(K)]
         w(f"xs[{i}, l] = " + _sum(terms), 3)
     _outputs(w, 2)
     w("_read_inputs(u, eta, offs, n_steps, l0)", 1)
@@ -1071,6 +1087,13 @@ def gen_vehicle_rk4(w: _Code, tag: str, n: int, K: int, pa, pb) -> None:
     w("; ".join(f"ry{j} = wy[{j}]; rv{j} = wyd[{j}]; rp{j} = wpsi[{j}]" for j in range(K)), 1)
     rows_a = {i: [j for (r, j) in pa if r == i] for i in range(n)}
     rows_b = {i: [j for (r, j) in pb if r == i] for i in range(n)}
+    # the structural non-zeros (and the first output group) as scalars once per call
+    for i in range(n):
+        if rows_a[i] or rows_b[i]:
+            w("; ".join([f"a{i}_{j} = a[{i}, {j}]" for j in rows_a[i]] + [f"b{i}_{j} = b[{i}, {j}]"
+                                                                          for j in rows_b[i]]), 1)
+    _hoist(w, "c", "c", G, n, 1)
+    _hoist(w, "d", "d", G, K, 1)
     w("for k in range(n_steps):", 1)
     w("_read_inputs(u, eta, offs, 2 * k, l0)", 2)
     w("_read_inputs(uh, eta, offs, 2 * k + 1, l0)", 2)
@@ -1091,10 +1114,11 @@ def gen_vehicle_rk4(w: _Code, tag: str, n: int, K: int, pa, pb) -> None:
 
     def stage(out, X, utag):
         for i in range(n):
-            terms = [f"a[{i}, {j}] * {X[j]}" for j in rows_a[i]] + [f"b[{i}, {j}] * u{utag}_{j}" for j in rows_b[i]]
+            terms = [f"a{i}_{j} * {X[j]}" for j in rows_a[i]] + [f"b{i}_{j} * u{utag}_{j}" for j in rows_b[i]]
             w(f"{out}{i} = " + (_sum(terms) if terms else "0.0"), ind)
 
     X = [f"x{j}" for j in range(n)]
+    _v_first_group(w, X, [f"u0_{j}" for j in range(K)], ind)
     stage("k1_", X, "0")
     for i in range(n):
         w(f"X2_{i} = x{i} + h2 * k1_{i}", ind)
