@@ -137,8 +137,26 @@ def _parameter_key(name: str, unit: str, doc: str, kind: str) -> Key:
                + f" (a factor {MAGNITUDE_RANGE:.0e} around the Y32's)", f"{doc} [{unit}]")
 
 
-SCHEMA["vehicle.model"] = Key(str, DEFAULT_VEHICLE, *_choice(tuple(VEHICLES)),
-                              "the built-in vehicle (bogie vehicles lists them); its parameters are vehicle.NAME")
+#: ``vehicle.model = "custom"``: the scenario describes the vehicle itself (``[[vehicle.bodies]]``,
+#: ``[[vehicle.elements]]``, ``[[vehicle.wheelsets]]``, ``[[vehicle.points]]``; scenarios/README.md).
+CUSTOM_VEHICLE = "custom"
+SCHEMA["vehicle.model"] = Key(str, DEFAULT_VEHICLE, *_choice(tuple(VEHICLES) + (CUSTOM_VEHICLE,)),
+                              "the built-in vehicle (bogie vehicles lists them; its parameters are vehicle.NAME), "
+                              "or custom: the scenario's own bodies, elements, wheelsets and points")
+
+
+def _tables(v) -> bool:
+    return isinstance(v, list) and all(isinstance(x, dict) for x in v)
+
+
+for _key, _doc in (("bodies", "bodies: name, mass, yaw_inertia, roll_inertia, coordinates, gravity_height_m, kind"),
+                   ("elements", "elements: name, kind, body_a, point_a, body_b, point_b, axis, stiffness, damping"),
+                   ("wheelsets", "wheelsets: name, body, x_m, e, r, gamma_e, kappa, Q"),
+                   ("points", "acceleration outputs: name, body, point, location, long_name")):
+    SCHEMA[f"vehicle.{_key}"] = Key(list, [], _tables, "an array of tables", f"(model = custom) the {_doc}")
+SCHEMA["vehicle.default_outputs"] = Key(list, [], lambda v: all(isinstance(x, str) for x in v),
+                                        "a list of output names", "(model = custom) the outputs computed by default")
+_CUSTOM_KEYS = {f"vehicle.{k}" for k in ("bodies", "elements", "wheelsets", "points", "default_outputs")}
 for _name, (_unit, _doc, _kind) in PARAMETER_INFO.items():
     SCHEMA[f"vehicle.{_name}"] = _parameter_key(_name, _unit, _doc, _kind)
 
@@ -151,12 +169,14 @@ def _vehicle_key(unit: str, doc: str, kind: str, default: float) -> Key:
 
 #: Parameters of the other built-in vehicles (the coach's carbody and secondary suspension).
 VEHICLE_KEYS: dict[str, set] = {name: {f"vehicle.{k}" for k in vt.parameters} for name, vt in VEHICLES.items()}
+VEHICLE_KEYS[CUSTOM_VEHICLE] = _CUSTOM_KEYS
 for _vt in VEHICLES.values():
     for _name, (_unit, _doc, _kind, _default) in _vt.parameters.items():
         if f"vehicle.{_name}" not in SCHEMA:
             SCHEMA[f"vehicle.{_name}"] = _vehicle_key(_unit, _doc, _kind, _default)
 #: Every bare parameter name (``--set c_yd=0`` means ``vehicle.c_yd``).
-VEHICLE_PARAMETERS = tuple(k.split(".", 1)[1] for k in SCHEMA if k.startswith("vehicle.") and k != "vehicle.model")
+VEHICLE_PARAMETERS = tuple(k.split(".", 1)[1] for k in SCHEMA if k.startswith("vehicle.") and k != "vehicle.model"
+                           and k not in _CUSTOM_KEYS)
 
 TABLES = ("vehicle", "track", "simulation", "contact", "assessment", "sweep")
 
@@ -217,6 +237,8 @@ class Scenario:
         :class:`~simulator.model.vehicle.Vehicle` with the scenario's parameters."""
         if self.vehicle_name == DEFAULT_VEHICLE:
             return self.vehicle
+        if self.vehicle_name == CUSTOM_VEHICLE:
+            return custom_vehicle(self.values, self.source)
         return VEHICLES[self.vehicle_name].make(self.vehicle_parameters)
 
     @property
@@ -330,6 +352,47 @@ class Scenario:
             for key, value in self.sweep.items():
                 lines.append(f"{toml_key(key)} = {toml_value(value)}")
         return "\n".join(lines) + "\n"
+
+
+_CUSTOM_FIELDS = {
+    "bodies": ("name", "mass", "yaw_inertia", "roll_inertia", "coordinates", "gravity_height_m", "kind",
+               "angle_scale_m", "roll_scale_m"),
+    "elements": ("name", "kind", "body_a", "point_a", "body_b", "point_b", "axis", "stiffness", "damping"),
+    "wheelsets": ("name", "body", "x_m", "e", "r", "gamma_e", "kappa", "Q"),
+    "points": ("name", "body", "point", "location", "long_name"),
+}
+
+
+def custom_vehicle(values: dict, source: str):
+    """The :class:`~simulator.model.vehicle.Vehicle` a scenario describes (``vehicle.model = "custom"``).
+
+    Raises
+    ------
+    InputError
+        An unknown or missing field (naming the table and its entry), or what the description's own
+        checks refuse.
+    """
+    from simulator.model.vehicle import AccelerationPoint, Body, Element, Vehicle, Wheelset
+
+    made = {}
+    for key, cls in (("bodies", Body), ("elements", Element), ("wheelsets", Wheelset), ("points", AccelerationPoint)):
+        items = []
+        for i, entry in enumerate(values[f"vehicle.{key}"]):
+            unknown = sorted(set(entry) - set(_CUSTOM_FIELDS[key]))
+            if unknown:
+                raise InputError(f"{source}: vehicle.{key}[{i}]: unknown field {unknown[0]!r}; known: "
+                                 f"{', '.join(_CUSTOM_FIELDS[key])}")
+            fields = {k: (tuple(v) if isinstance(v, list) else v) for k, v in entry.items()}
+            if key == "points" and "long_name" not in fields:
+                fields["long_name"] = f"lateral acceleration of {fields.get('body', '?')} at {fields.get('point', '?')}"
+            try:
+                items.append(cls(**fields))
+            except TypeError as exc:
+                missing = str(exc).split(":")[-1].strip()
+                raise InputError(f"{source}: vehicle.{key}[{i}] lacks a field: {missing}") from None
+        made[key] = tuple(items)
+    return Vehicle("custom", made["bodies"], made["elements"], made["wheelsets"], made["points"],
+                   tuple(values["vehicle.default_outputs"]), description=f"described in {source}")
 
 
 def toml_key(key: str) -> str:
@@ -469,7 +532,9 @@ def _finish(s: Scenario) -> Scenario:
             users = [n for n, keys in VEHICLE_KEYS.items() if key in keys]
             raise InputError(f"{s.source}: {key} = {value!r} is a parameter of {', '.join(users)}, not of "
                              f"vehicle.model = {s.vehicle_name!r}")
-    if s.vehicle_name != DEFAULT_VEHICLE:
+    if s.vehicle_name == CUSTOM_VEHICLE:
+        s.vehicle_model  # the description's own checks (one line each)
+    elif s.vehicle_name != DEFAULT_VEHICLE:
         VEHICLES[s.vehicle_name].make(s.vehicle_parameters)  # the description's own checks (one line each)
     s.outputs  # every output name known to the vehicle (one line naming an unknown one, with suggestions)
     lam_min, lam_max = s.values["track.wavelength_min_m"], s.values["track.wavelength_max_m"]

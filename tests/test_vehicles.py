@@ -275,3 +275,42 @@ def test_incommensurate_wheelsets_have_no_exact_grid():
 
     with pytest.raises(InputError, match="no common grid"):
         common_grid_unit([0.0, 1.0, math.pi])
+
+
+# ------------------------------------------------------------------ a vehicle described in a scenario file
+
+
+CUSTOM = __import__("pathlib").Path(__file__).parent / "data" / "custom-y32-bogie.toml"
+
+
+def test_a_scenario_describes_its_own_vehicle(capsys):
+    from simulator.scenario import load_scenario, parse_scenario
+
+    # tests/data/custom-y32-bogie.toml writes the paper's bogie out element by element (the Y32 values,
+    # section 3): it is the y32-bogie description, so the paper's critical speed to the bit
+    s = load_scenario(CUSTOM)
+    assert s.vehicle_name == "custom"
+    mine, paper = s.vehicle_model.assembly, y32_vehicle(Y32).assembly
+    for k in ("M", "K_s", "C_s", "K_c", "C_c", "E"):
+        np.testing.assert_array_equal(getattr(mine, k), getattr(paper, k))  # exact sums of the same terms
+    assert critical_speed(s.vehicle_model).speed == critical_speed(Y32).speed
+    assert parse_scenario(s.to_toml()).vehicle_model == s.vehicle_model  # the run file's provenance round-trips
+    assert main(["predict", str(CUSTOM), "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["outputs"]["frame_acceleration_centre"]["rms"] == pytest.approx(0.44429, abs=5e-6)  # README, predict
+    assert main(["parameters", str(CUSTOM), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["elements"][0] == "1ly"
+
+
+@pytest.mark.parametrize("table, words", [
+    ('bodies = [{name = "a", mass = -1.0}]', "mass [kg] = -1.0 must be > 0"),
+    ('bodies = [{name = "a", masss = 1.0}]', "vehicle.bodies[0]: unknown field 'masss'"),
+    ('bodies = [{mass = 1.0}]', "vehicle.bodies[0] lacks a field"),
+    ('bodies = [{name = "a", mass = 1.0, coordinates = ["y"]}]\nwheelsets = []', "has no wheelsets"),
+])
+def test_a_bad_description_in_a_scenario_is_refused(table, words, tmp_path, capsys):
+    path = tmp_path / "bad.toml"
+    path.write_text(f'[vehicle]\nmodel = "custom"\n{table}\n')
+    assert main(["critical-speed", str(path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert words in err and len(err.splitlines()) == 1

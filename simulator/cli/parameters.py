@@ -24,6 +24,15 @@ def run(args) -> int:
     base = load_scenario(args.scenario)
     s = apply_overrides(base, args.overrides)
     overridden = {canonical_key(parse_override(o)[0]) for o in args.overrides}
+    if s.vehicle_name not in VEHICLES:  # described element by element in the scenario: no parameters
+        v = s.vehicle_model
+        payload = {"source": s.source, "vehicle": s.vehicle_name, "parameters": {},
+                   "bodies": [b.name for b in v.bodies], "elements": [e.name for e in v.elements],
+                   "wheelsets": [w.name for w in v.wheelsets]}
+        emit(args, payload, f"vehicle {s.vehicle_name} ({s.source}) is described element by element: "
+                            f"{len(v.bodies)} bodies, {len(v.elements)} elements, {len(v.wheelsets)} wheelsets; it "
+                            "has no named parameters (change the scenario's tables)")
+        return 0
     vt = VEHICLES[s.vehicle_name]
     values = s.vehicle_parameters
     rows = {}

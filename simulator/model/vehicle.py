@@ -285,7 +285,7 @@ class Vehicle:
     # to its equality or hash)
     parameters: Mapping | None = dataclasses.field(default=None, compare=False)
     builder: Callable | None = dataclasses.field(default=None, compare=False, repr=False)
-    description: str = ""
+    description: str = dataclasses.field(default="", compare=False)
 
     def __post_init__(self) -> None:
         for attr in ("bodies", "elements", "wheelsets", "points", "default_outputs"):
