@@ -185,3 +185,30 @@ def test_a_structure_without_a_generated_kernel_runs_the_dense_one():
     # the paper's bogie described as data has 12 states and 2 inputs: no generated vehicle kernel
     plan = plan_run(y32_vehicle(Y32), V200, PSD, duration=1.0, realisations=2)
     assert build_model(plan).kernel == ""
+
+
+def test_a_sweep_over_the_yaw_dampers(tmp_path):
+    # Each point's critical speed is the vehicle's own (critical_speed of the coach with that c_yd, to the
+    # bit: the same function on the same description); the columns are the coach's three floor
+    # accelerations, in the file too; a Monte-Carlo point equals an in-process run of it (the same plan,
+    # the same seeds: bit for bit).
+    from simulator.analysis.sweep import read_sweep, run_sweep, write_sweep
+    from simulator.model.frequency_response import output_rms
+    from simulator.model.stability import critical_speed
+
+    s = _coach("simulation.realisations=4", "simulation.duration_s=3")
+    s = s.__class__(s.values, {"c_yd": [0.0, 2.5e5]}, s.source)
+    r = run_sweep(s, monte_carlo=True)
+    assert r.channels == ("carbody_acceleration_front", "carbody_acceleration_centre", "carbody_acceleration_rear")
+    for i, c_yd in enumerate((0.0, 2.5e5)):
+        v = get_vehicle("coach-y32", c_yd=c_yd)
+        assert r.critical_speed[i] == critical_speed(v, v_max=900 / 3.6).speed
+        np.testing.assert_array_equal(r.predicted[i], output_rms(v, V200, PSD).rms)
+        point = plan_from_scenario(s.with_overrides({"vehicle.c_yd": c_yd}), period_m=r.period_m)
+        np.testing.assert_array_equal(r.mc_mean_square[i], run_ensemble(point).mean_square)
+    assert r.critical_speed[1] > 1.5 * r.critical_speed[0]  # 432.4 against 276.8 km/h
+    out = tmp_path / "sweep.h5"
+    write_sweep(out, r)
+    back = read_sweep(out)
+    assert back.channels == r.channels
+    np.testing.assert_array_equal(back.predicted, r.predicted)

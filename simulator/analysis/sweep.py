@@ -160,11 +160,17 @@ def frequency_task(scenario_text: str, overrides: dict[str, Any]) -> dict[str, A
     from simulator.model.stability import critical_speed
 
     s = point_scenario(scenario_text, overrides)
-    p, V = s.vehicle, s.speed_m_s
+    p, V = s.vehicle_model, s.speed_m_s
     vc = critical_speed(p, v_max=900 / 3.6)
     stable = not (vc.found and V >= vc.speed)
-    if stable:
+    if stable and s.vehicle_name == "y32-bogie":
         rms = rms_acceleration(p, V, s.psd(), tuple(s["simulation.band_hz"])).rms
+        f_peak = peak_frequency(p, V, s["simulation.band_hz"][1])
+    elif stable:  # a vehicle: its three default accelerations (sweep_channels)
+        from simulator.model.frequency_response import output_rms
+
+        sweep_channels(s)
+        rms = output_rms(p, V, s.psd(), tuple(s["simulation.band_hz"]), outputs=s.outputs).rms
         f_peak = peak_frequency(p, V, s["simulation.band_hz"][1])
     else:
         rms, f_peak = np.full(3, np.nan), math.nan
@@ -172,12 +178,50 @@ def frequency_task(scenario_text: str, overrides: dict[str, Any]) -> dict[str, A
             "peak_frequency_hz": f_peak}
 
 
+#: The columns of a sweep of the paper's bogie: the frame's three points (a vehicle's: sweep_channels).
+PAPER_CHANNELS = ("centre", "front", "rear")
+
+
+def sweep_channels(scenario: Scenario) -> tuple[str, ...]:
+    """The three columns of a sweep's accelerations: the paper's frame points, or a vehicle's three default
+    acceleration outputs (the coach's carbody floor, front, centre, rear); one line when a vehicle has
+    not exactly three."""
+    if scenario.vehicle_name == "y32-bogie":
+        return PAPER_CHANNELS
+    outs = scenario.outputs
+    if len(outs) != 3 or any(o.unit != "m/s^2" for o in outs):
+        from simulator.errors import InputError
+
+        raise InputError(f"{scenario.source}: a sweep takes three accelerations; vehicle {scenario.vehicle_name!r} "
+                         f"computes {', '.join(o.name for o in outs)} (set simulation.outputs to three)")
+    return tuple(o.name for o in outs)
+
+
+def _span(plan) -> float:
+    """The distance between the vehicle's first and last wheelsets [m] (2a for the paper's bogie)."""
+    model = plan.vehicle_model
+    if model is None:
+        return 2 * plan.params.a
+    x = model.input_offsets_m
+    return float(x.max() - x.min())
+
+
+def _half_unit(s: Scenario) -> float:
+    """Half the track grid's unit [m] (the paper's a; a vehicle's common_grid_unit / 2)."""
+    if s.vehicle_name == "y32-bogie":
+        return s["vehicle.a"]
+    from simulator.engine.integrators import common_grid_unit
+    from simulator.model.vehicle import VehicleModel
+
+    return common_grid_unit(VehicleModel(s.vehicle_model).input_offsets_m)[0] / 2
+
+
 def required_length(scenario: Scenario) -> float:
     """Track length [m] one realisation of the scenario needs (the run's planned length)."""
     from simulator.engine.plan import plan_from_scenario
 
     plan = plan_from_scenario(scenario, period_m=None, outputs=None)
-    return plan.speed * plan.dt * (plan.n_warm + plan.n_record) + 2 * plan.params.a + plan.dx
+    return plan.speed * plan.dt * (plan.n_warm + plan.n_record) + _span(plan) + plan.dx
 
 
 def common_period(scenario_text: str, points: list[dict[str, Any]]) -> float | None:
@@ -192,17 +236,17 @@ def common_period(scenario_text: str, points: list[dict[str, Any]]) -> float | N
     scenarios = [point_scenario(scenario_text, o) for o in points]
     if any(s["track.method"] != "spectral" or s["track.psd"] == "measured" for s in scenarios):
         return None
-    if len({s["vehicle.a"] for s in scenarios}) != 1:
+    if len({_half_unit(s) for s in scenarios}) != 1:
         return None
     lengths = []
     for s in scenarios:
-        vc = critical_speed(s.vehicle, v_max=900 / 3.6)
+        vc = critical_speed(s.vehicle_model, v_max=900 / 3.6)
         if s.contact.is_linear and vc.found and s.speed_m_s >= vc.speed:
             continue  # the linear model does not run there
         lengths.append(max(required_length(s), s["track.wavelength_max_m"]))
     if not lengths:
         return None
-    return default_period(max(lengths), scenarios[0]["vehicle.a"])
+    return default_period(max(lengths), _half_unit(scenarios[0]))
 
 
 def monte_carlo_task(scenario_text: str, overrides: dict[str, Any], start: int, stop: int,
@@ -223,7 +267,7 @@ def monte_carlo_task(scenario_text: str, overrides: dict[str, Any], start: int, 
 
     s = point_scenario(scenario_text, overrides)
     linear = s.contact.is_linear
-    vc = critical_speed(s.vehicle, v_max=900 / 3.6)
+    vc = critical_speed(s.vehicle_model, v_max=900 / 3.6)
     if linear and vc.found and s.speed_m_s >= vc.speed:
         return {"mean_square": np.full((stop - start, 3), np.nan), "hunted": None}
     plan = plan_from_scenario(s, period_m=period_m, outputs=None)
@@ -288,6 +332,8 @@ class SweepResult:
     mc_hunted: np.ndarray | None = None
     mc_hunting_fraction: np.ndarray | None = None
     mc_hunting_ci95: np.ndarray | None = None
+    #: The three columns (the paper's frame points; a vehicle's acceleration outputs: sweep_channels).
+    channels: tuple = PAPER_CHANNELS
 
     @property
     def shape(self) -> tuple[int, ...]:
@@ -339,7 +385,8 @@ def run_sweep(scenario: Scenario, *, monte_carlo: bool = False, executor: Execut
     stable = np.array([r["stable"] for r in freq]).reshape(shape)
     pred = np.array([r["rms_acceleration_m_s2"] for r in freq]).reshape(shape + (3,))
     fpk = np.array([r["peak_frequency_hz"] for r in freq]).reshape(shape)
-    result = SweepResult(axes, vc, stable, pred, fpk, scenario["track.convention"], base_text)
+    result = SweepResult(axes, vc, stable, pred, fpk, scenario["track.convention"], base_text,
+                         channels=sweep_channels(scenario))
     if not monte_carlo:
         if on_point is not None:
             for i, r in enumerate(freq):
@@ -454,6 +501,7 @@ def write_sweep(path, result, *, attrs=None, force: bool = False):
 
     mc = result.mc_mean_square is not None
     w = SweepWriter(path, result.axes, scenario_text=sweep_text(result), convention=result.convention,
+                    channels=result.channels,
                     monte_carlo=mc, realisations=result.mc_mean_square.shape[-2] if mc else 0, attrs=attrs,
                     force=force)
     return w.finish(result)
@@ -474,7 +522,8 @@ def read_sweep(path, *, allow_partial: bool = False) -> SweepResult:
         tuple(SweepAxis(key, values) for key, values in raw["axes"]), d["critical_speed"],
         np.asarray(d["stable"], dtype=bool), d["predicted"], d["peak_frequency"], raw["convention"], raw["scenario"],
         d.get("mc_rms"), d.get("mc_standard_error"), d.get("mc_mean_square"), raw["period_m"],
-        d.get("mc_hunted"), d.get("mc_hunting_fraction"), d.get("mc_hunting_ci95"))
+        d.get("mc_hunted"), d.get("mc_hunting_fraction"), d.get("mc_hunting_ci95"),
+        tuple(raw.get("channels") or PAPER_CHANNELS))
     result.units = raw["units"]
     result.complete = raw["complete"]
     return result

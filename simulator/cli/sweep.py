@@ -102,13 +102,14 @@ def table(result, monte_carlo: bool, scenario) -> str:
     cols = " ".join(f"{n + ' [' + u + ']':>{k}}" for n, u, k in zip(shown, units, w))
     linear = scenario.contact.is_linear
     lin = "" if linear else "lin "  # a nonlinear contact: the frequency-domain columns are the linear model's
-    # one output order everywhere: centre, front, rear (as predict and simulate)
-    cols += (f" {lin + 'V_c km/h':>13} {lin + 'stable':>10} {lin + 'centre':>10} {lin + 'front':>9}"
-             f" {lin + 'rear':>9}") if not linear else \
-        f" {'V_c km/h':>9} {'stable':>6} {'centre':>9} {'front':>9} {'rear':>9}"
+    # one output order everywhere: centre, front, rear (as predict and simulate); a vehicle's its own
+    c0, c1, c2 = _labels(result)
+    cols += (f" {lin + 'V_c km/h':>13} {lin + 'stable':>10} {lin + c0:>10} {lin + c1:>9}"
+             f" {lin + c2:>9}") if not linear else \
+        f" {'V_c km/h':>9} {'stable':>6} {c0:>9} {c1:>9} {c2:>9}"
     hunting = monte_carlo and result.mc_hunting_fraction is not None
     if monte_carlo:
-        cols += f" {'MC centre':>17} {'MC front':>17} {'MC rear':>17}"
+        cols += f" {'MC ' + c0:>17} {'MC ' + c1:>17} {'MC ' + c2:>17}"
     if hunting:
         cols += f" {'hunting [95 % interval]':>24}"
     head.append(cols)
@@ -133,7 +134,10 @@ def table(result, monte_carlo: bool, scenario) -> str:
             row += f" {100 * fr:6.1f} % [{100 * ci[0]:5.1f}, {100 * ci[1]:5.1f}]"
         lines.append(row)
     mc_note = "; MC = ensemble r.m.s. +- standard error" if monte_carlo else ""
-    if linear:
+    if tuple(result.channels) != ("centre", "front", "rear"):
+        lines.append(f"(r.m.s. lateral acceleration in m/s^2 of {', '.join(result.channels)}; predicted = the "
+                     f"frequency-domain r.m.s. (eq. (18) generalised){mc_note}; unstable points: NaN)")
+    elif linear:
         lines.append("(r.m.s. lateral acceleration in m/s^2 at the frame centre, above the front wheelset, above "
                      f"the rear one; predicted = eq. (18){mc_note}; unstable points: NaN)")
     else:
@@ -143,6 +147,12 @@ def table(result, monte_carlo: bool, scenario) -> str:
                      + ("; hunting = realisations that hunted, docs/model.md" if hunting else
                         "; only --monte-carlo runs the nonlinear contact") + ")")
     return "\n".join(lines)
+
+
+def _labels(result) -> tuple[str, str, str]:
+    """Column labels: the paper's frame points, or a vehicle's outputs by their location (``front``)."""
+    ch = tuple(result.channels)
+    return ch if ch == ("centre", "front", "rear") else tuple(c.rsplit("_", 1)[-1] for c in ch)
 
 
 def payload(result, monte_carlo: bool, scenario) -> dict:
@@ -160,12 +170,12 @@ def payload(result, monte_carlo: bool, scenario) -> dict:
         d = {"point": i, "values": {result.axes[k].name: v for k, v in enumerate(point.values())},
              "critical_speed_m_s": num(result.critical_speed[at]),
              "critical_speed_km_h": num(result.critical_speed[at] * 3.6), "stable": bool(result.stable[at]),
-             "predicted_m_s2": {n: num(result.predicted[at][j]) for j, n in enumerate(("centre", "front", "rear"))},
+             "predicted_m_s2": {n: num(result.predicted[at][j]) for j, n in enumerate(result.channels)},
              "peak_frequency_hz": num(result.peak_frequency[at])}
         if monte_carlo:
             d["monte_carlo_m_s2"] = {n: {"rms": num(result.mc_rms[at][j]),
                                          "standard_error": num(result.mc_standard_error[at][j])}
-                                     for j, n in enumerate(("centre", "front", "rear"))}
+                                     for j, n in enumerate(result.channels)}
         if monte_carlo and result.mc_hunting_fraction is not None:
             d["hunting"] = {"fraction": num(result.mc_hunting_fraction[at]),
                             "ci95": [num(v) for v in result.mc_hunting_ci95[at]]}
@@ -186,7 +196,7 @@ def run(args) -> int:
     from pathlib import Path
 
     from simulator.errors import InputError
-    from simulator.analysis.sweep import parse_sweep, run_sweep
+    from simulator.analysis.sweep import parse_sweep, run_sweep, sweep_channels
 
     s = sweep_overrides(resolved_scenario(args), args.sweep_items)
     axes = parse_sweep(s.sweep, s)
@@ -214,7 +224,7 @@ def run(args) -> int:
             monte_carlo=args.monte_carlo, realisations=s["simulation.realisations"],
             attrs={"psd": s["track.psd"], "level": s.psd_level, "band_hz": list(s["simulation.band_hz"]),
                    "seed": s["simulation.seed"], "speed_unit": "km/h (axis speed_km_h); m/s elsewhere"},
-            force=args.force, resume=args.resume)
+            force=args.force, resume=args.resume, channels=sweep_channels(s))
         if args.resume:
             mc_done = writer.mc_done()
     total = 1

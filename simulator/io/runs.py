@@ -37,7 +37,7 @@ from simulator.io import h5
 from simulator.io.files import PartialFile, partial_path
 
 RUN_FORMAT = "bogie-hunting-run"
-RUN_FORMAT_VERSION = 2
+RUN_FORMAT_VERSION = 3
 #: Steps per HDF5 chunk of a history (one realisation per chunk row); see scripts/bench_hdf5.py.
 TIME_CHUNK = 4096
 #: Realisations per HDF5 chunk of a history (a divisor of ensemble.BLOCK_REALISATIONS).

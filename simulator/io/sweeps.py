@@ -78,8 +78,10 @@ class SweepWriter:
 
     def __init__(self, path, axes, *, scenario_text: str, convention: str, monte_carlo: bool = False,
                  realisations: int = 0, attrs: Mapping[str, object] | None = None, force: bool = False,
-                 resume: bool = False):
+                 resume: bool = False, channels=ACCELERATION_CHANNELS):
         self.axes = tuple(axes)
+        #: The three columns: the paper's frame points, or a vehicle's acceleration outputs.
+        self.channels = tuple(channels)
         self.shape = tuple(len(a.values) for a in self.axes)
         self.monte_carlo = bool(monte_carlo)
         self.realisations = int(realisations)
@@ -119,7 +121,7 @@ class SweepWriter:
             d.attrs["key"] = a.key
             d.make_scale(a.name)
             scales.append(d)
-        ch = h5.scale(h5.string_dataset(f, "channel", ACCELERATION_CHANNELS, "output point of each column"),
+        ch = h5.scale(h5.string_dataset(f, "channel", self.channels, "output point of each column"),
                       "channel")
         fills = {"f8": np.nan, "bool": False}
 
@@ -141,9 +143,9 @@ class SweepWriter:
             for name, (tail, unit, desc) in _SWEEP_MC_DATA.items():
                 make(name, tail, "f8", unit, desc, (ch,))
             d = make("mc_mean_square", (self.realisations, 3), "f8", "(m/s^2)^2",
-                     "per-realisation band mean square of the acceleration (columns centre, front, rear)",
+                     "per-realisation band mean square of the acceleration (columns: dataset channel)",
                      (r, ch))
-            d.attrs["columns"] = np.array(ACCELERATION_CHANNELS, dtype=h5.STRING)
+            d.attrs["columns"] = np.array(self.channels, dtype=h5.STRING)
         f.flush()
 
     def _check_same(self, scenario_text: str) -> None:
@@ -296,7 +298,8 @@ def read_sweep_file(path, *, allow_partial: bool = False) -> dict:
             return {"axes": axes, "data": data, "units": units, "convention": h5.plain(f.attrs["convention"]),
                     "scenario": h5.plain(f.attrs["scenario"]),
                     "period_m": period if isinstance(period, float) and np.isfinite(period) else None,
-                    "complete": bool(h5.plain(f.attrs.get("complete", False)))}
+                    "complete": bool(h5.plain(f.attrs.get("complete", False))),
+                    "channels": tuple(h5.plain(v) for v in f["channel"][()].tolist()) if "channel" in f else None}
     except InputError:
         raise
     except (OSError, KeyError, RuntimeError) as exc:
