@@ -569,5 +569,6 @@ def test_version_1_run_files_are_read(tmp_path, capsys):
     out = tmp_path / "e.h5"
     assert export_main(str(V1), "--out", str(out), "--channels", "rear", "--quiet") == 0
     with open_run(out) as e:
-        assert e.version == 2 and list(e.channels) == ["frame_acceleration_rear"]
+        # an export is written in the current format (3 since vehicles as data) with the current names
+        assert e.version == 3 and list(e.channels) == ["frame_acceleration_rear"]
         np.testing.assert_array_equal(e.read("frame_acceleration_rear", 1), a)
