@@ -8,6 +8,9 @@ with the chi-square and t bands of :mod:`simulator.analysis.validation`.
 
 from __future__ import annotations
 
+import json
+from pathlib import Path
+
 import h5py
 import numpy as np
 import pytest
@@ -212,3 +215,53 @@ def test_a_sweep_over_the_yaw_dampers(tmp_path):
     back = read_sweep(out)
     assert back.channels == r.channels
     np.testing.assert_array_equal(back.predicted, r.predicted)
+
+
+# ------------------------------------------------------------------ a reviewer's findings (each failed before its fix)
+
+
+@pytest.mark.parametrize("kmh, c_yd", [(100, 2.5e5), (150, 2.5e5), (250, 2.5e5), (200, 4e5), (120, 0.0)])
+def test_the_coach_plans_at_every_speed(kmh, c_yd):
+    # The two yaw dampers of a bogie relax together at the double eigenvalue -k_yd/c_yd, which rounding
+    # splits into a "pair" of imaginary part ~1e-14: it was taken for a damped frequency of 1e-15 Hz,
+    # where |H|^2 is noise, and the step search gave up ("no time step reaches the PSD tolerance").
+    plan = plan_run(get_vehicle("coach-y32", c_yd=c_yd), kmh / 3.6, PSD, duration=1.0, realisations=2)
+    assert 2e-4 < plan.dt < 5e-3
+
+
+def test_odd_geometries_get_a_long_enough_period():
+    # a = 1.2 m: the grid unit 0.2 m came out as 0.19999999999999998 and the period 1000 m a rounding short
+    plan = plan_run(get_vehicle("coach-y32", a=1.2), V200, PSD, duration=1.0, realisations=2)
+    assert plan.track.spectral.period_m >= 1000.0
+
+
+def test_a_custom_vehicle_writes_its_run_file_and_predicts_without_points(tmp_path, capsys):
+    from simulator.cli import main
+
+    custom = str(Path(__file__).parent / "data" / "custom-y32-bogie.toml")
+    assert main(["simulate", custom, "--realisations", "2", "--duration", "2", "--out", str(tmp_path / "c.h5"),
+                 "--quiet"]) == 0
+    with h5py.File(tmp_path / "c.h5", "r") as f:
+        assert f.attrs["vehicle"] == "custom" and "input/eta_front" in f
+    text = Path(custom).read_text()
+    nopoints = tmp_path / "nopoints.toml"
+    nopoints.write_text(text[:text.index("points = [")].replace('default_outputs = ["frame_acceleration_centre"]',
+                                                               'default_outputs = ["guiding_force_front"]'))
+    capsys.readouterr()
+    assert main(["predict", str(nopoints), "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["peak_frequency_of"] == "frame.y" and d["outputs"]["guiding_force_front"]["rms"] > 0
+    bad = tmp_path / "badpoint.toml"
+    bad.write_text(text.replace("point = [0.0, 0.0, 0.0]", "point = [0.0, 0.0]"))
+    assert main(["predict", str(bad)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "must be a point [x, y, z]" in err and len(err.splitlines()) == 1
+
+
+def test_validate_over_speeds_takes_a_vehicle(capsys):
+    from simulator.cli import main
+
+    assert main(["validate", "coach-y32-200kmh", "--speeds", "150:200:50", "--realisations", "8", "--duration",
+                 "4", "--json", "--quiet"]) in (0, 1)
+    d = json.loads(capsys.readouterr().out)
+    assert d["critical_speed_km_h"] == pytest.approx(432.3547, abs=1e-3) and len(d["points"]) == 2

@@ -246,7 +246,8 @@ def common_period(scenario_text: str, points: list[dict[str, Any]]) -> float | N
         lengths.append(max(required_length(s), s["track.wavelength_max_m"]))
     if not lengths:
         return None
-    return default_period(max(lengths), _half_unit(scenarios[0]))
+    margin = 1.0 if scenarios[0].vehicle_name == "y32-bogie" else 1 + 1e-12  # as plan_run: the unit's rounding
+    return default_period(max(lengths) * margin, _half_unit(scenarios[0]))
 
 
 def monte_carlo_task(scenario_text: str, overrides: dict[str, Any], start: int, stop: int,

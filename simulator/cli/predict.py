@@ -147,7 +147,9 @@ def _run_vehicle(args, s) -> int:
                          f"{vc.speed_km_h:.6g} km/h of {s.vehicle_name}: the linear model has no stationary response")
     out_rms = output_rms(model, V, psd, band, outputs=outputs)
     f_peak = peak_frequency(model, V, band[1])
-    first = model.points[0].name
+    from simulator.model.vehicle import VehicleModel
+
+    first = model.points[0].name if model.points else VehicleModel(model).coordinates[0]
     payload = {
         "vehicle": s.vehicle_name, "speed_m_s": V, "speed_km_h": s["speed_km_h"], "convention": psd.convention,
         "psd": psd.name, "level": psd.level, "band_hz": list(out_rms.band_hz),

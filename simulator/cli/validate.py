@@ -214,7 +214,7 @@ def _speed_sweep(args) -> int:
     from simulator.model.stability import critical_speed
 
     base = resolved_scenario(args)
-    vc = critical_speed(base.vehicle).speed_km_h
+    vc = critical_speed(base.vehicle_model, v_max=900 / 3.6).speed_km_h
     rows, skipped = [], []
     all_passed = True
     speeds = parse_speeds(args.speeds)

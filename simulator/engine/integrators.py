@@ -273,8 +273,11 @@ def _psd_error(ss, dt, method, f, a, H2) -> float:
 def _error_grid(ss, f_max: float) -> np.ndarray:
     """Frequencies (0, f_max] [Hz]: a fine uniform grid plus the modes' damped frequencies."""
     f = np.linspace(0.0, f_max, 4001)[1:]
-    fd = np.abs(np.linalg.eigvals(ss.A).imag) / (2.0 * math.pi)
-    fd = fd[(fd > 0.0) & (fd <= f_max)]
+    lam = np.linalg.eigvals(ss.A)
+    fd = np.abs(lam.imag) / (2.0 * math.pi)
+    # a real double eigenvalue (a vehicle's two yaw dampers relaxing at k/c) splits in rounding into a
+    # "pair" of imaginary part 1e-14 .. 1e-6 of its modulus: no damped frequency (its |H| there is noise)
+    fd = fd[(fd > 0.0) & (fd <= f_max) & (np.abs(lam.imag) > 1e-6 * np.abs(lam))]
     return np.unique(np.concatenate([f, fd]))
 
 

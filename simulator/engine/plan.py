@@ -479,7 +479,7 @@ def plan_run(
         span = float(np.max(geometry) - np.min(geometry))
         half_unit = integrators.common_grid_unit(geometry)[0] / 2
         if dt_used != dt_max:
-            notes.append(f"time step {'nudged from ' + format(requested, '.6g') if requested else 'set to'} "
+            notes.append(f"time step {'nudged from ' + format(requested, '.6g') + ' s to' if requested else 'set to'} "
                          f"{dt_used:.6g} s so that every wheelset's offset is a whole number of track samples "
                          f"({', '.join(map(str, input_rows))})")
     s = m.samples_per_step
@@ -511,7 +511,9 @@ def plan_run(
         f_lo, f_hi = effective_band(speed, band, lam_band)
         lam_eff = (speed / f_hi, speed / f_lo if f_lo > 0 else lam_band[1])
         length = speed * dt_used * (n_warm + n_record) + span + dx
-        period = period_m or default_period(max(length, lam_eff[1]), half_unit)
+        # (a vehicle's grid unit is a float quotient: 1e-12 covers its rounding, so the period is >= both)
+        period = period_m or default_period(max(length, lam_eff[1]) * (1.0 if vehicle is None else 1 + 1e-12),
+                                            half_unit)
         spectral = SpectralTrack(psd, period, lam_eff, amplitudes)
         spectral.samples(dx)  # the grid must divide the period
         if spectral.samples(dx) < s * (n_warm + n_record) + 1 + n_a:

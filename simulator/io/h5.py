@@ -173,6 +173,8 @@ def write_parameters(f: h5py.File, params) -> None:
     if hasattr(params, "builder"):  # a vehicle (simulator.model.vehicle): its built-in's parameters
         from simulator.model.vehicles import VEHICLES
 
+        if params.parameters is None or params.name not in VEHICLES:
+            return  # described element by element (the scenario attribute holds the description)
         table = VEHICLES[params.name].parameters
         for name, value in (params.parameters or {}).items():
             if name in g:

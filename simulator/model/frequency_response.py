@@ -481,11 +481,14 @@ def peak_frequency(p: BogieParameters, V: float, f_max: float = 20.0) -> float:
     # however narrow, sits next to its mode's frequency.
     fd = np.abs(eigenvalues(p, V).imag) / (2 * math.pi)
     f = np.unique(np.concatenate([np.linspace(0.01, f_max, 2001), fd[(fd > 0.01) & (fd < f_max)]]))
-    mag = np.abs(frequency_response(p, V, f).points[:, 0])
+    model = as_model(p)
+    # a vehicle without output points: its first coordinate
+    part = "points" if model is None or model.points else "coordinates"
+    mag = np.abs(getattr(frequency_response(p, V, f), part)[:, 0])
     i = int(np.argmax(mag))
     a, b = f[max(i - 1, 0)], f[min(i + 1, f.size - 1)]
     res = minimize_scalar(
-        lambda x: -abs(frequency_response(p, V, [x]).points[0, 0]),
+        lambda x: -abs(getattr(frequency_response(p, V, [x]), part)[0, 0]),
         bounds=(a, b), method="bounded", options={"xatol": 1e-9},
     )
     return float(res.x)

@@ -143,7 +143,9 @@ def modes(p: BogieParameters, V: float) -> Modes:
     )
     if model is None:
         return m
-    return dataclasses.replace(m, mode_names=vehicle_mode_names(model, m, internal))
+    # a mode of the strokes alone has no dominant coordinate (its shape is rounding noise)
+    dominant = tuple("-" if internal[i] else d for i, d in enumerate(m.dominant))
+    return dataclasses.replace(m, mode_names=vehicle_mode_names(model, m, internal), dominant=dominant)
 
 
 _MOTION = {"y": "lateral", "psi": "yaw", "phi": "roll"}

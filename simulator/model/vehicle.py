@@ -253,6 +253,13 @@ class AccelerationPoint:
     location: str
     long_name: str
 
+    def __post_init__(self) -> None:
+        for attr in ("name", "body", "location", "long_name"):
+            v = getattr(self, attr)
+            if not isinstance(v, str) or (attr != "long_name" and not v):
+                raise InputError(f"output point {self.name!r}: {attr} = {v!r} must be a non-empty string")
+        object.__setattr__(self, "point", _point(f"output point {self.name!r} point", self.point))
+
 
 @dataclasses.dataclass(frozen=True)
 class Vehicle:
