@@ -48,9 +48,9 @@ def _c_source(tag: str, n: int, K: int, pa, pb) -> str:
     w("static inline vd load(const double *p) { vd v; memcpy(&v, p, sizeof v); return v; }")
     w("static inline void store(double *p, vd v) { memcpy(p, &v, sizeof v); }")
     # exact modal
-    w(f"void vx_modal(int64_t L, int64_t n_steps, const int64_t *offs, const double *eta, double *z, "
-      f"const double *lam, const double *gz, const double *ct, const double *dw, double *out, double *sumsq, "
-      f"int threads) {{")
+    w("void vx_modal(int64_t L, int64_t n_steps, const int64_t *offs, const double *eta, double *z, "
+      "const double *lam, const double *gz, const double *ct, const double *dw, double *out, double *sumsq, "
+      "int threads) {")
     w(f"  vd LAM[{2 * n}], GZ[{n * K}], CT[{ny * n}], DW[{ny * K}];")
     w(f"  for (int i = 0; i < {2 * n}; i++) LAM[i] = (vd){{}} + lam[i];")
     w(f"  for (int i = 0; i < {n * K}; i++) GZ[i] = (vd){{}} + gz[i];")
@@ -85,8 +85,8 @@ def _c_source(tag: str, n: int, K: int, pa, pb) -> str:
     # rk4 on the pattern, unrolled
     rows_a = {i: [j for (r, j) in pa if r == i] for i in range(n)}
     rows_b = {i: [j for (r, j) in pb if r == i] for i in range(n)}
-    w(f"void vx_rk4(int64_t L, int64_t n_steps, const int64_t *offs, const double *eta, double *x, const double *a, "
-      f"const double *b, const double *c, const double *d, double dt, double *out, double *sumsq, int threads) {{")
+    w("void vx_rk4(int64_t L, int64_t n_steps, const int64_t *offs, const double *eta, double *x, const double *a, "
+      "const double *b, const double *c, const double *d, double dt, double *out, double *sumsq, int threads) {")
     w(f"  vd A[{n * n}], B[{n * K}], C[{ny * n}], D[{ny * K}];")
     w(f"  for (int i = 0; i < {n * n}; i++) A[i] = (vd){{}} + a[i];")
     w(f"  for (int i = 0; i < {n * K}; i++) B[i] = (vd){{}} + b[i];")
@@ -146,8 +146,6 @@ def _build(tag, n, K, pa, pb):
 
 
 def bench(L: int, n_steps: int, repeat: int) -> list[dict]:
-    import dataclasses
-
     import numba
 
     from simulator.engine import _vehicle_kernels as vk
