@@ -646,7 +646,7 @@ def read_text_file(path: Path, what: str, max_chars: int) -> str:
                 else " (a run file? bogie validate RUN.h5 reads those)")
         raise InputError(f"{what} {str(path)!r} is an HDF5 file, not TOML text{hint}")
     try:
-        return data.decode("utf-8")
+        return data.decode("utf-8-sig")  # a UTF-8 byte-order mark is not TOML: dropped (issue 28)
     except UnicodeDecodeError as exc:
         raise InputError(f"{what} {str(path)!r} is not UTF-8 text (byte {exc.start})") from None
 

@@ -65,7 +65,8 @@ def test_predict_writes_curves(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("argv, fragment", [
-    (["predict", "--set", "k_x=0"], "vehicle.k_x = 0.0"),
+    # k_x = 0 is accepted (issue 27: zero is unusual, not unphysical); the model is then unstable at 200 km/h
+    (["predict", "--set", "k_x=0"], "the model is not stable at 200 km/h"),
     (["predict", "--set", "k_x=-1e6"], "vehicle.k_x"),
     (["predict", "--set", "k_x=nan"], "vehicle.k_x"),
     (["predict", "--set", "kx=1"], "unknown scenario key 'kx'"),

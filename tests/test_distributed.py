@@ -247,3 +247,28 @@ def test_scheduler_that_goes_away_stops_the_client():
         sched.kill()
         sched.wait()
 
+
+
+def test_validity_maxima_of_several_tasks_equal_in_process(client, scenarios_dir):
+    # Issue 27, defect 5: the largest wheelset displacement and creepage of a distributed run are the
+    # largest over every task (the kernels accumulate them over every realisation in process); they were
+    # the first task's only. The seed is chosen so that the largest is not in the first task's two
+    # realisations (checked here first, else the test could not see the defect).
+    from simulator.engine.ensemble import run_ensemble
+    from simulator.engine.plan import plan_from_scenario
+
+    base = load_scenario(str(scenarios_dir / "smoke.toml"))
+    for seed in range(1, 40):
+        s = base.with_overrides({"simulation.realisations": 6, "simulation.seed": seed})
+        plan = plan_from_scenario(s)
+        first = run_ensemble(plan, stop=2)
+        local = run_ensemble(plan)
+        if first.max_wheelset_displacement < local.max_wheelset_displacement and \
+                first.max_creepage < local.max_creepage:
+            break
+    else:  # pragma: no cover
+        pytest.fail("no seed puts the largest values outside the first task")
+    remote = sd.distributed_ensemble(s, sd.dask_executor(client), block=2)
+    assert remote.max_wheelset_displacement == local.max_wheelset_displacement
+    assert remote.max_creepage == local.max_creepage
+    assert remote.warnings == local.warnings

@@ -47,7 +47,10 @@ class _Parser(argparse.ArgumentParser):
 
             message = f"unknown command {m.group(1)!r}{did_you_mean(m.group(1), COMMANDS)}; commands: " \
                       f"{', '.join(COMMANDS)}"
-        raise InputError(f"{self.prog}: {message}")
+        # main() prints "bogie: error: ": a subcommand names itself, the top level adds nothing (it said
+        # "bogie: error: bogie: ..." twice, issue 28)
+        where = self.prog.removeprefix("bogie").strip()
+        raise InputError(f"{where}: {message}" if where else message)
 
 
 EXAMPLES = {
@@ -109,6 +112,9 @@ def main(argv: list[str] | None = None) -> int:
         if args.command is None:
             parser.print_help()
             return 2
+        for opt in ("out", "report", "plot"):  # an empty name was taken for "not given" (issue 28)
+            if getattr(args, opt, None) == "":
+                raise InputError(f"--{opt} '' is empty: give a file or directory name, or leave the option out")
         return int(args._run(args) or 0)
     except InputError as exc:
         if debug:

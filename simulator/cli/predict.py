@@ -48,6 +48,7 @@ def run(args) -> int:
     if vc.found and V >= vc.speed:
         raise InputError(f"speed {s['speed_km_h']:.6g} km/h is at or above the critical speed "
                          f"{vc.speed_km_h:.6g} km/h: the linear model has no stationary response")
+    _refuse_unstable(p, s)
     rms = rms_acceleration(p, V, psd, band)
     out_rms = output_rms(p, V, psd, band, outputs=outputs)
     f_peak = peak_frequency(p, V, band[1])
@@ -112,6 +113,19 @@ def _write(args, out, columns: dict, units: dict, meta: dict, payload: dict) -> 
     return f"\nwrote {len(columns) - 1} curves x {args.points} frequencies to {out}"
 
 
+def _refuse_unstable(model, s) -> None:
+    """One line when the model is not asymptotically stable at the scenario's speed (below any critical
+    speed too: a free wheelset, a suspension without stiffness): it has no stationary response."""
+    from simulator.errors import InputError
+    from simulator.model.stability import largest_real_part
+
+    growth = largest_real_part(model, s.speed_m_s)
+    if not growth < 0.0:
+        raise InputError(f"the model is not stable at {s['speed_km_h']:.6g} km/h (largest real part of its "
+                         f"eigenvalues {growth:.4g} 1/s >= 0): it has no stationary response to predict "
+                         "(bogie modes shows them)")
+
+
 def _check_out(args) -> None:
     from pathlib import Path
 
@@ -145,6 +159,7 @@ def _run_vehicle(args, s) -> int:
     if vc.found and V >= vc.speed:
         raise InputError(f"speed {s['speed_km_h']:.6g} km/h is at or above the critical speed "
                          f"{vc.speed_km_h:.6g} km/h of {s.vehicle_name}: the linear model has no stationary response")
+    _refuse_unstable(model, s)
     out_rms = output_rms(model, V, psd, band, outputs=outputs)
     f_peak = peak_frequency(model, V, band[1])
     from simulator.model.vehicle import VehicleModel

@@ -428,6 +428,10 @@ def plan_run(
     if vehicle is not None and not contact.is_linear:
         raise InputError(f"vehicle {vehicle.vehicle.name!r}: the nonlinear contact ({contact.description}) runs the "
                          "paper's bogie (y32-bogie) only so far; the linear contact runs any vehicle")
+    if allow_unstable and not contact.is_linear:
+        raise InputError(f"--allow-unstable does not apply to a nonlinear contact ({contact.description}): it lets "
+                         "the linear model grow past its critical speed, and saturation and the flange bound a "
+                         "nonlinear run at any speed; run it without --allow-unstable")
     if vehicle is not None and allow_unstable:
         raise InputError(f"vehicle {vehicle.vehicle.name!r}: --allow-unstable (growth runs) runs the paper's bogie "
                          "(y32-bogie) only so far")
@@ -447,6 +451,11 @@ def plan_run(
     ss = state_space(params, speed) if vehicle is None else vehicle.state_space(speed)
     lam = eigenvalues(params, speed)
     sigma_min = float(np.min(-lam.real)) if np.all(lam.real < 0) else 0.0
+    if sigma_min <= 0 and contact.is_linear and not allow_unstable:
+        # unstable below any critical speed too (a free wheelset, a suspension without stiffness): say so
+        raise InputError(f"the linear model is not stable at {speed * 3.6:.6g} km/h (largest real part of its "
+                         f"eigenvalues {float(lam.real.max()):.4g} 1/s >= 0): it has no stationary response (use "
+                         "--allow-unstable to simulate the growth)")
     limit = m.stability_limit(ss.A)
 
     band = (float(band_hz[0]), float(band_hz[1]))

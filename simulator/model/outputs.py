@@ -129,7 +129,7 @@ def resolve_outputs(selection=None, *, available: tuple | None = None, default: 
         names = [s.strip() for s in selection.split(",") if s.strip()]
     else:
         names = [str(s).strip() for s in selection]
-    if names == ["all"]:
+    if "all" in names:  # "all" with other names (all,all; all,guiding_force) is still every output
         return every
     if not names:
         raise InputError("the output selection is empty; give output names (comma-separated) or 'all'")

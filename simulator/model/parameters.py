@@ -20,8 +20,8 @@ PARAMETER_INFO: dict[str, tuple[str, str, str]] = {
     "I_b": ("kg m^2", "bogie frame yaw inertia", "positive"),
     "m_0": ("kg", "wheelset mass", "positive"),
     "I_0": ("kg m^2", "wheelset yaw inertia", "positive"),
-    "k_x": ("N/m", "longitudinal primary stiffness per axle box", "positive"),
-    "k_y": ("N/m", "lateral primary stiffness per axle box", "positive"),
+    "k_x": ("N/m", "longitudinal primary stiffness per axle box", "non-negative"),
+    "k_y": ("N/m", "lateral primary stiffness per axle box", "non-negative"),
     "c_x": ("N s/m", "longitudinal primary damping per axle box", "non-negative"),
     "c_y": ("N s/m", "lateral primary damping per axle box", "non-negative"),
     "e": ("m", "half the distance between the wheel-rail contact points", "positive"),
@@ -73,7 +73,8 @@ class BogieParameters:
     Raises
     ------
     InputError
-        If a value is not finite, or not positive (non-negative for dampings).
+        If a value is not finite, or not positive (non-negative for the stiffnesses and dampings:
+        k_x = k_y = c_x = c_y = 0 is Klingel's free wheelset, issue 27).
     """
 
     m_b: float = 3700.0

@@ -647,12 +647,10 @@ def distributed_ensemble(scenario, executor, *, allow_unstable: bool = False, bl
                 b0, b1 = blocks[next_block]
                 on_block(range(b0, b1), ms[b0:b1], _checkpoints(detector, b1))
             next_block += 1
-    # In process the first block's states are kept (every block's with growth): the same maxima.
-    # With store "all" every block keeps its states (as in process): every block's maxima.
-    every = growth or (histories is not None and histories["store"] == "all")
-    kept = [parts[i] for i in range(len(blocks))] if every else [parts[0]]
-    max_y = max(float(p["max_wheelset_displacement"]) for p in kept)
-    max_creep = max(float(p["max_creepage"]) for p in kept)
+    # In process the kernels accumulate the validity maxima over every realisation of every block (issue 14):
+    # the largest over every task, the same numbers (it took the first task's only: issue 27, defect 5).
+    max_y = max(float(p["max_wheelset_displacement"]) for p in parts.values())
+    max_creep = max(float(p["max_creepage"]) for p in parts.values())
     report = executor.report
     extra = [report.summary().removeprefix("distributed: ")] if report.rerun else []
     timings = {k: float(sum(p["timings"][k] for p in parts.values())) for k in ("track", "engine", "consumers")}
