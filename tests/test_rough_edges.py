@@ -38,3 +38,29 @@ def test_a_byte_order_mark_is_not_an_invalid_statement(tmp_path):
     path = tmp_path / "bom.toml"
     path.write_bytes(b"\xef\xbb\xbfspeed_km_h = 150.0\n")
     assert load_scenario(path)["speed_km_h"] == 150.0
+
+
+@pytest.mark.parametrize("argv, words", [
+    # each of these ended in a traceback (exit 1) or in NaN statistics with exit 0
+    (["simulate", "smoke", "--duration", "1e-12", "--quiet"], "records no step"),
+    (["simulate", "smoke", "--set", "track.sigma_d1_m=1e300", "--quiet"], "the PSD factor would not be a finite"),
+])
+def test_hostile_values_are_one_line(argv, words, capsys):
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert words in err and len(err.splitlines()) == 1
+
+
+def test_an_export_window_beyond_any_float_is_one_line(tmp_path, capsys):
+    out = tmp_path / "r.h5"
+    assert main(["simulate", "smoke", "--realisations", "2", "--out", str(out), "--quiet"]) == 0
+    assert main(["export", str(out), "--time", "1e308:inf", "--out", str(tmp_path / "x.csv")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "selects no sample" in err and len(err.splitlines()) == 1
+
+
+def test_a_bad_thread_count_in_the_environment_is_one_line(monkeypatch, capsys):
+    monkeypatch.setenv("NUMBA_NUM_THREADS", "0")
+    assert main(["modes"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "NUMBA_NUM_THREADS='0' must be an integer >= 1" in err and len(err.splitlines()) == 1

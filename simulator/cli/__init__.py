@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import logging
+import os
 import sys
 
 from simulator import __version__
@@ -112,6 +113,11 @@ def main(argv: list[str] | None = None) -> int:
         if args.command is None:
             parser.print_help()
             return 2
+        threads = os.environ.get("NUMBA_NUM_THREADS")
+        if threads is not None and not (threads.strip().isdigit() and int(threads) >= 1):
+            # numba reads it on import and raises ValueError there (a traceback, exit 1: issue 28)
+            raise InputError(f"NUMBA_NUM_THREADS={threads!r} must be an integer >= 1 (the threads numba may use), "
+                             "or unset")
         for opt in ("out", "report", "plot"):  # an empty name was taken for "not given" (issue 28)
             if getattr(args, opt, None) == "":
                 raise InputError(f"--{opt} '' is empty: give a file or directory name, or leave the option out")

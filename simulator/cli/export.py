@@ -92,6 +92,9 @@ def parse_time_window(text: str | None, dt: float, n_t: int) -> tuple[int, int]:
         raise InputError(f"--time {text!r} must be START:STOP in seconds (numbers)") from None
     if not (math.isfinite(lo) and lo >= 0) or math.isnan(hi):
         raise InputError(f"--time {text!r}: START must be a finite number >= 0")
+    if lo / dt >= n_t:  # beyond the record (also where lo / dt overflows to inf)
+        raise InputError(f"--time {text!r} selects no sample (the record is 0 to {(n_t - 1) * dt:.6g} s, "
+                         f"step {dt:.6g} s)")
     k0 = max(0, math.ceil(lo / dt - 1e-9))
     k1 = n_t if hi == math.inf else min(n_t, max(0, math.ceil(hi / dt - 1e-9)))
     if k1 <= k0:

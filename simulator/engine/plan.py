@@ -508,6 +508,8 @@ def plan_run(
                          f"{sigma_min:.4g} 1/s" + (")" if contact.is_linear else " of the linear model)"))
     n_warm = int(math.ceil(warm_up / dt_used - 1e-9))
     n_record = int(math.ceil(duration / dt_used - 1e-9))
+    if n_record < 1:  # (1e-12 s: no recorded step, NaN statistics)
+        raise InputError(f"duration {duration!r} s records no step of {dt_used:.6g} s; give at least one step")
     # Before the track is planned: its grid (and the coarse-factor search) grows with the steps.
     resources.check_work(realisations, n_warm + n_record, allow_large=allow_large)
 

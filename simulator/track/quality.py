@@ -137,7 +137,11 @@ def scale_to_sigma(psd: TrackPSD, sigma_target_m: float, band_m=D1_BAND_M) -> Sc
     if not sigma > 0:
         raise InputError(f"spectrum {psd.name!r} has no power in the wavelength band {tuple(band_m)!r} m: "
                          "it cannot be scaled to a standard deviation there")
-    return ScaledPSD(psd, (float(sigma_target_m) / sigma) ** 2, float(sigma_target_m), tuple(band_m))
+    ratio = float(sigma_target_m) / sigma
+    if not (ratio < 1e150 and ratio > 1e-150):  # its square, the PSD factor, must stay a finite number
+        raise InputError(f"target standard deviation {sigma_target_m!r} m is {ratio:.3g} times the spectrum's "
+                         f"{sigma:.3g} m in {tuple(band_m)!r} m: the PSD factor would not be a finite number")
+    return ScaledPSD(psd, ratio ** 2, float(sigma_target_m), tuple(band_m))
 
 
 def track_scale(psd: TrackPSD) -> dict | None:
