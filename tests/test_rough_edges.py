@@ -64,3 +64,15 @@ def test_a_bad_thread_count_in_the_environment_is_one_line(monkeypatch, capsys):
     assert main(["modes"]) == 2
     err = capsys.readouterr().err.strip()
     assert "NUMBA_NUM_THREADS='0' must be an integer >= 1" in err and len(err.splitlines()) == 1
+
+
+@pytest.mark.parametrize("extra", [["--threads", "0"], ["--duration", "1e-9"]])
+def test_a_refused_run_leaves_no_partial(extra, tmp_path, capsys):
+    # a run refused before it wrote a realisation left r.h5.partial, which the next run then took for an
+    # interrupted one (issue 28): nothing is left, and the next run simply runs
+    out = tmp_path / "r.h5"
+    assert main(["simulate", "smoke", *extra, "--out", str(out), "--quiet"]) == 2
+    assert list(tmp_path.iterdir()) == []
+    capsys.readouterr()
+    assert main(["simulate", "smoke", "--realisations", "2", "--out", str(out), "--quiet"]) == 0
+    assert out.exists()

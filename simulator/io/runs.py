@@ -739,6 +739,13 @@ class RunWriter:
             if self._broken:
                 gc.collect()
 
+    def discard(self) -> None:
+        """Close and delete PATH.partial: a run refused before it wrote a realisation leaves nothing to
+        resume (it left a partial that the next run took for an interrupted one: issue 28)."""
+        f, self._f = self._f, None
+        with contextlib.redirect_stderr(io.StringIO()):
+            h5.release(f, self.file, keep=False, flush=False)
+
     def __enter__(self):
         return self
 

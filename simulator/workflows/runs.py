@@ -113,8 +113,16 @@ def run_planned(plan, output: RunOutput | None = None, *, welch: bool = False, c
         if writer is not None:
             writer.write_summary(result)
             writer.close()
-    except BaseException:
+    except BaseException as exc:
         if writer is not None:
-            writer.abort()
+            from simulator.errors import DiskFullError, InputError, WriteError
+
+            # refused before a realisation was written: nothing to resume (a full disk or a failed write
+            # keeps its partial: the run resumes once there is room, docs/reliability.md)
+            if isinstance(exc, InputError) and not isinstance(exc, (WriteError, DiskFullError)) and not start \
+                    and writer.completed == 0:
+                writer.discard()
+            else:
+                writer.abort()
         raise
     return result, acc
