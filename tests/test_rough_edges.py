@@ -76,3 +76,22 @@ def test_a_refused_run_leaves_no_partial(extra, tmp_path, capsys):
     capsys.readouterr()
     assert main(["simulate", "smoke", "--realisations", "2", "--out", str(out), "--quiet"]) == 0
     assert out.exists()
+
+
+def test_the_bifurcation_threshold_is_used():
+    # bifurcation(threshold_m=...) was recorded in the JSON while the check read the module constant
+    # (issue 28). The flange-bounded hunting cycle at 300 km/h is 8-9 mm (README): a limit cycle for the
+    # default 0.5 mm, none for a 50 mm threshold.
+    from simulator.analysis.bifurcation import bifurcation
+    from simulator.model.contact import Contact
+    from simulator.model.parameters import Y32
+
+    contact = Contact("vermeulen-johnson", flange_contact=True)
+    speeds = [260 / 3.6, 300 / 3.6]
+    default = bifurcation(Y32, contact, speeds)
+    big = bifurcation(Y32, contact, speeds, threshold_m=0.05)
+    top = max(default.branches["down"], key=lambda p: p.speed)
+    assert top.limit_cycle and 5e-3 < top.amplitude_m < 0.05
+    assert not any(p.limit_cycle for p in big.branches["down"]) and big.as_dict()["threshold_m"] == 0.05
+    with pytest.raises(Exception, match="threshold"):
+        bifurcation(Y32, contact, speeds, threshold_m=0.0)

@@ -72,10 +72,12 @@ class BranchPoint:
     flange_contact: bool
     settled: bool
     time_s: float
+    #: The amplitude above which the point is a limit cycle [m] (``bifurcation(threshold_m=...)``).
+    threshold_m: float = LIMIT_CYCLE_THRESHOLD_M
 
     @property
     def limit_cycle(self) -> bool:
-        return self.amplitude_m > LIMIT_CYCLE_THRESHOLD_M and math.isfinite(self.amplitude_m)
+        return self.amplitude_m > self.threshold_m and math.isfinite(self.amplitude_m)
 
     def as_dict(self) -> dict:
         return {"speed_km_h": self.speed * 3.6,
@@ -130,9 +132,11 @@ class Bifurcation:
 class _Follower:
     """One bogie on ideal track, advanced at any speed from its current state (one lane of the kernel)."""
 
-    def __init__(self, params, contact, window_s: float, max_time_s: float):
+    def __init__(self, params, contact, window_s: float, max_time_s: float,
+                 threshold_m: float = LIMIT_CYCLE_THRESHOLD_M):
         self.params, self.contact = params, contact
         self.window_s, self.max_time_s = float(window_s), float(max_time_s)
+        self.threshold_m = float(threshold_m)
         self.x = np.zeros((12, 1))
 
     def _model(self, V: float):
@@ -160,7 +164,7 @@ class _Follower:
         t, prev, j = 0.0, None, 0
         settled = False
         amp = freq = math.nan
-        small = 0.1 * LIMIT_CYCLE_THRESHOLD_M
+        small = 0.1 * self.threshold_m
         while t < self.max_time_s:
             res = model.advance(eta, 1, self.x, n, out=True)
             t += n * model.dt
@@ -175,15 +179,15 @@ class _Follower:
             freq = _crossing_frequency(d, model.dt) if amp > small else math.nan
             if prev is not None:
                 growing = amp > prev * (1.0 + 1e-3)
-                if amp < LIMIT_CYCLE_THRESHOLD_M and not growing and (amp < small or abs(amp - prev) <= 0.01 * amp):
+                if amp < self.threshold_m and not growing and (amp < small or abs(amp - prev) <= 0.01 * amp):
                     settled = True
                     break
-                if amp >= LIMIT_CYCLE_THRESHOLD_M and abs(amp - prev) <= 0.01 * amp + 2e-5 and j >= 3:
+                if amp >= self.threshold_m and abs(amp - prev) <= 0.01 * amp + 2e-5 and j >= 3:
                     settled = True
                     break
             prev = amp
         flange = bool(self.contact.flange_contact and amp > self.contact.flange_clearance_m)
-        return BranchPoint(float(V), amp, freq, flange, settled, t)
+        return BranchPoint(float(V), amp, freq, flange, settled, t, self.threshold_m)
 
     def kick(self, size_m: float) -> None:
         """Disturb both wheelsets laterally by ``size_m`` when the motion is smaller than that."""
@@ -222,6 +226,9 @@ def bifurcation(params, contact, speeds, *, threshold_m: float = LIMIT_CYCLE_THR
         raise InputError("a bifurcation diagram needs at least two speeds > 0")
     if not (math.isfinite(resolution_km_h) and resolution_km_h > 0):
         raise InputError(f"resolution {resolution_km_h!r} km/h must be > 0")
+    if isinstance(threshold_m, bool) or not (isinstance(threshold_m, (int, float)) and math.isfinite(threshold_m)
+                                             and threshold_m > 0):
+        raise InputError(f"threshold {threshold_m!r} m must be finite and > 0")
     vc = critical_speed(params, v_max=900 / 3.6)
     vc_lin = vc.speed if vc.found else math.nan
     notes = []
@@ -238,7 +245,7 @@ def bifurcation(params, contact, speeds, *, threshold_m: float = LIMIT_CYCLE_THR
             progress(done, total)
 
     # down from a perturbed state
-    down = _Follower(params, contact, window_s, max_time_s)
+    down = _Follower(params, contact, window_s, max_time_s, threshold_m)
     down.x[[2, 4], 0] = perturbation_m
     branch_down, states = [], {}
     for s in reversed(v):
@@ -247,7 +254,7 @@ def bifurcation(params, contact, speeds, *, threshold_m: float = LIMIT_CYCLE_THR
         states[s] = down.x.copy()
         tick()
     # up from the straight run, kicked at every speed (an exact equilibrium would never leave itself)
-    up = _Follower(params, contact, window_s, max_time_s)
+    up = _Follower(params, contact, window_s, max_time_s, threshold_m)
     branch_up = []
     for s in v:
         up.kick(UP_KICK_M)
@@ -264,7 +271,7 @@ def bifurcation(params, contact, speeds, *, threshold_m: float = LIMIT_CYCLE_THR
             state = states[hi]
             while (hi - lo) * 3.6 > resolution_km_h:
                 mid = 0.5 * (hi + lo)
-                f = _Follower(params, contact, window_s, max_time_s)
+                f = _Follower(params, contact, window_s, max_time_s, threshold_m)
                 f.x = state.copy()
                 pt = f.settle(mid)
                 branch_down.append(pt)
