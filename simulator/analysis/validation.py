@@ -38,8 +38,8 @@ import math
 
 import numpy as np
 
-from simulator.signals.spectra import PSDCheck, compare_psd, window_smoothed
-from simulator.engine.ensemble import expected_mean_square
+from simulator.signals.spectra import PSDCheck, compare_psd, plan_inputs, window_smoothed
+from simulator.engine.ensemble import expected_mean_square, input_geometry
 from simulator.engine.plan import RunPlan
 
 #: Band of the bin-by-bin PSD comparison [Hz] (issue: 0.5-20 Hz).
@@ -178,10 +178,6 @@ class ValidationReport:
         }
 
 
-def _inputs(plan) -> tuple:
-    return tuple(getattr(plan, "input_names", ("eta_front", "eta_rear")))
-
-
 def reference_psd(plan: RunPlan, freqs: np.ndarray, nperseg: int, f_band=None, decimation: int = 1) -> np.ndarray:
     """Expected Welch PSD (n_y + n_in, n_f) of the run's outputs, then its inputs (eta_front, eta_rear, or a
     vehicle's ``eta_<wheelset>``: each the track's own PSD).
@@ -219,12 +215,11 @@ def reference_psd(plan: RunPlan, freqs: np.ndarray, nperseg: int, f_band=None, d
         return np.where((f >= f_lo) & (f <= f_hi), plan.psd.one_sided_per_hz(f, plan.speed), 0.0)
 
     def acc(f):
-        Hd = discrete_response(ss, plan.dt, plan.method, f, plan.input_geometry if hasattr(plan, 'input_geometry')
-                               else plan.params.a)
+        Hd = discrete_response(ss, plan.dt, plan.method, f, input_geometry(plan))
         return track(f)[:, None] * np.abs(Hd) ** 2
 
     acc_d, track_d = decimated_reference(acc, fs, q, gain), decimated_reference(track, fs, q, gain)
-    out = np.full((n_y + len(_inputs(plan)), freqs.size), np.nan)
+    out = np.full((n_y + len(plan_inputs(plan)), freqs.size), np.nan)
     sel = np.ones(freqs.size, bool) if f_band is None else (freqs >= f_band[0]) & (freqs <= f_band[1])
     idx = np.nonzero(sel)[0]
     for part in np.array_split(idx, max(1, idx.size // 64)):  # bounded memory
@@ -260,7 +255,7 @@ def validate(plan: RunPlan, mean_square: np.ndarray, freqs: np.ndarray, welch_me
 
     ms = np.asarray(mean_square, dtype=float)
     N = ms.shape[0]
-    n_y, n_in = len(plan.outputs), len(_inputs(plan))
+    n_y, n_in = len(plan.outputs), len(plan_inputs(plan))
     if ms.ndim != 2 or ms.shape[1] != n_y or np.shape(welch_mean)[0] != n_y + n_in:
         from simulator.errors import InputError
 
@@ -286,7 +281,7 @@ def validate(plan: RunPlan, mean_square: np.ndarray, freqs: np.ndarray, welch_me
             # an error of (q + 1) SE is detected with probability ~84 %
             detectable_rms_error=float((q + 1) * se[i] / expected[i])))
     inputs = tuple((name, compare_psd(freqs, welch_mean[n_y + j], ref[n_y + j], nu, (lo, hi)))
-                   for j, name in enumerate(_inputs(plan)))
+                   for j, name in enumerate(plan_inputs(plan)))
     return ValidationReport(tuple(channels), inputs, N, plan.psd.convention, plan.effective_band_hz,
                             (lo, hi), nperseg, segments, nu, freqs, welch_mean, ref,
                             plan.track.amplitudes if plan.track.spectral is not None else None)

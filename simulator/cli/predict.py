@@ -85,18 +85,24 @@ def run(args) -> int:
         if others:
             Hy = np.abs(output_response(p, V, f, others).values)
             Gy = output_psd(p, V, psd, f, others)
-            for j, o in enumerate(others):
-                sfx = _suffix(o.unit)
-                key = f"H_{o.name}" + (f"_{sfx}_per_m" if sfx else "_per_m")
-                columns[key], units[key] = Hy[:, j], (f"{o.unit}/m" if o.unit != "1" else "1/m")
-                key = f"psd_{o.name}" + (f"_{sfx}2_per_hz" if sfx else "_per_hz")
-                columns[key] = Gy[:, j]
-                units[key] = (f"({o.unit})^2/Hz" if "/" in o.unit else f"{o.unit}^2/Hz") if o.unit != "1" else "1/Hz"
+            _output_columns(columns, units, others, Hy, Gy)
         meta = {"convention": psd.convention, "psd_definition": "one-sided per Hz",
                 "speed_m_s": V, "psd": psd.name, "level": psd.level}
         table += _write(args, out, columns, units, meta, payload)
     emit(args, payload, table)
     return 0
+
+
+def _output_columns(columns: dict, units: dict, outputs, H, G) -> None:
+    """Each output's ``H_<name>_<unit>_per_m`` and ``psd_<name>_<unit>2_per_hz`` (an acceleration's
+    ``_m2_s4_per_hz``) columns and units, added to ``columns`` and ``units``."""
+    for j, o in enumerate(outputs):
+        sfx = _suffix(o.unit)
+        key = f"H_{o.name}" + (f"_{sfx}_per_m" if sfx else "_per_m")
+        columns[key], units[key] = H[:, j], (f"{o.unit}/m" if o.unit != "1" else "1/m")
+        key = f"psd_{o.name}" + ("_m2_s4_per_hz" if o.unit == "m/s^2" else (f"_{sfx}2_per_hz" if sfx else "_per_hz"))
+        columns[key] = G[:, j]
+        units[key] = (f"({o.unit})^2/Hz" if "/" in o.unit else f"{o.unit}^2/Hz") if o.unit != "1" else "1/Hz"
 
 
 def _write(args, out, columns: dict, units: dict, meta: dict, payload: dict) -> str:
@@ -186,14 +192,7 @@ def _run_vehicle(args, s) -> int:
         H = np.abs(output_response(model, V, f, outputs).values)
         G = output_psd(model, V, psd, f, outputs)
         columns, units = {"frequency_hz": f}, {"frequency_hz": "Hz"}
-        for j, o in enumerate(outputs):
-            sfx = _suffix(o.unit)
-            key = f"H_{o.name}" + (f"_{sfx}_per_m" if sfx else "_per_m")
-            columns[key], units[key] = H[:, j], (f"{o.unit}/m" if o.unit != "1" else "1/m")
-            key = f"psd_{o.name}" + ("_m2_s4_per_hz" if o.unit == "m/s^2" else
-                                     (f"_{sfx}2_per_hz" if sfx else "_per_hz"))
-            columns[key] = G[:, j]
-            units[key] = (f"({o.unit})^2/Hz" if "/" in o.unit else f"{o.unit}^2/Hz") if o.unit != "1" else "1/Hz"
+        _output_columns(columns, units, outputs, H, G)
         meta = {"convention": psd.convention, "psd_definition": "one-sided per Hz", "speed_m_s": V, "psd": psd.name,
                 "level": psd.level, "vehicle": s.vehicle_name}
         table += _write(args, out, columns, units, meta, payload)

@@ -350,7 +350,7 @@ def ensemble_statistics(mean_square: np.ndarray) -> tuple[np.ndarray, np.ndarray
 # --------------------------------------------------------------------------- expectation
 
 
-def _geometry(plan):
+def input_geometry(plan):
     """The inputs' geometry (``plan.input_geometry``; the half wheelbase of a plan-like object naming none)."""
     return plan.input_geometry if hasattr(plan, "input_geometry") else plan.params.a
 
@@ -384,7 +384,7 @@ def expected_mean_square(plan: RunPlan) -> np.ndarray:
         interp = plan.track.interpolator
         if interp is None:
             f = plan.speed * W / (2 * math.pi)
-            Hd = discrete_response(ss, plan.dt, plan.method, f, _geometry(plan))
+            Hd = discrete_response(ss, plan.dt, plan.method, f, input_geometry(plan))
             return power @ np.abs(Hd) ** 2
         # Interpolated track: each harmonic nu_k arrives as nu_k + j / dx_c with amplitude
         # G(nu_k dx_c + j) (simulator.track.interpolation): the track itself (j = 0) and its images.
@@ -396,7 +396,7 @@ def expected_mean_square(plan: RunPlan) -> np.ndarray:
         for j in range(-IMAGES, IMAGES + 1):
             g = interp.gain(phi + j)
             f = plan.speed * np.abs(phi + j) / dx_c
-            Hd = discrete_response(ss, plan.dt, plan.method, f, _geometry(plan))
+            Hd = discrete_response(ss, plan.dt, plan.method, f, input_geometry(plan))
             total += (power * g**2) @ np.abs(Hd) ** 2
         return total
     # Welch band integral of the discrete-scheme PSD through the decimating FIR, window-smoothed.
@@ -413,7 +413,7 @@ def expected_mean_square(plan: RunPlan) -> np.ndarray:
     fir = StreamingFIRDecimator(q)
 
     def reference(f):
-        Hd = discrete_response(ss, plan.dt, plan.method, f, _geometry(plan))
+        Hd = discrete_response(ss, plan.dt, plan.method, f, input_geometry(plan))
         return psd.one_sided_per_hz(f, plan.speed)[:, None] * np.abs(Hd) ** 2
 
     ref = decimated_reference(reference, fs, q, lambda f: fir.power_gain(f, fs))

@@ -411,13 +411,11 @@ class Assembly:
 
     def damping(self, V: float) -> np.ndarray:
         """C(V) = C_s + C_c / V (n, n)."""
-        return _sum_matrices(self._damping_terms(V))
+        return _sum_matrices([self.C_s, self.C_c / V])
 
     def stiffness(self) -> np.ndarray:
+        """K = K_s + K_c (n, n)."""
         return _sum_matrices([self.K_s, self.K_c])
-
-    def _damping_terms(self, V):
-        return [self.C_s, self.C_c / V]
 
 
 def _sum_matrices(parts):

@@ -263,7 +263,7 @@ def welch_segment_length(fs: float, n_available: int, bandwidth_hz: float, bins_
     return int(nperseg)
 
 
-def _inputs(plan) -> tuple:
+def plan_inputs(plan) -> tuple:
     """The run's inputs (``plan.input_names``; the paper's two where a plan-like object names none)."""
     return tuple(getattr(plan, "input_names", ("eta_front", "eta_rear")))
 
@@ -367,8 +367,8 @@ class WelchAccumulator:
     def for_plan(cls, plan, band=None) -> "WelchAccumulator":
         """The accumulator of a run: its outputs and inputs at 1/dt, the plan's segment length."""
         return cls(1.0 / plan.dt, plan.welch_nperseg, plan.effective_band_hz if band is None else band,
-                   channels=plan.output_names + _inputs(plan),
-                   units=tuple(o.unit for o in plan.outputs) + ("m",) * len(_inputs(plan)),
+                   channels=plan.output_names + plan_inputs(plan),
+                   units=tuple(o.unit for o in plan.outputs) + ("m",) * len(plan_inputs(plan)),
                    decimation=plan.welch_decimation)
 
     def input_gain(self, f) -> np.ndarray:
