@@ -123,6 +123,21 @@ class Contact:
         delta [m], >= 0 (0.0075: the lateral play of a UIC wheel on UIC 60 rail).
     flange_stiffness_n_m : float
         k_f [N/m], >= 0 (15e6).
+    profiles : bool
+        Drive the contact by the contact geometry of a wheel and a rail profile
+        (:mod:`simulator.model.contact_geometry`; ``docs/contact-geometry.md``): Delta r(d) in place of
+        2 gamma_e d, the contact angles' normal forces in place of the dead-band flange (which is then
+        not used), the creep forces in the contact planes.
+    wheel_profile, rail_profile : str
+        The profile files ("": the shipped S1002 and UIC60 1:40 of the Manchester Contact Benchmark),
+        read by :func:`simulator.io.profiles.with_profiles` into ``wheel`` and ``rail``.
+    track_gauge_m, flange_back_m : float
+        Their set-up [m] (1.435, 1.360: the benchmark's), > 0.
+    rail_inclination : str
+        Cant applied to the rail profile as read ("0": as given; "1:40").
+    conicity_amplitude_m : float
+        > 0: the linear model's gamma_e is the profiles' equivalent conicity at this amplitude [m]
+        (harmonic linearisation); 0: the vehicle's own gamma_e.
 
     Raises
     ------
@@ -137,6 +152,21 @@ class Contact:
     flange_contact: bool = False
     flange_clearance_m: float = 0.0075
     flange_stiffness_n_m: float = 15e6
+    profiles: bool = False
+    wheel_profile: str = ""
+    rail_profile: str = ""
+    track_gauge_m: float = 1.435
+    flange_back_m: float = 1.360
+    rail_inclination: str = "0"
+    conicity_amplitude_m: float = 0.0
+    #: The profiles themselves (:class:`simulator.io.profiles.Profile`), attached by
+    #: :func:`simulator.io.profiles.with_profiles` (the model layer reads no files).
+    wheel: object = dataclasses.field(default=None, compare=False, repr=False)
+    rail: object = dataclasses.field(default=None, compare=False, repr=False)
+
+    def as_dict(self) -> dict:
+        """The settings (JSON, file attributes), without the profiles' points."""
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name not in ("wheel", "rail")}
 
     def __post_init__(self) -> None:
         if self.creep_law not in CREEP_LAWS:
@@ -151,11 +181,110 @@ class Contact:
             object.__setattr__(self, name, float(v))
         if not isinstance(self.flange_contact, bool):
             raise InputError(f"contact.flange_contact = {self.flange_contact!r} must be true or false")
+        if not isinstance(self.profiles, bool):
+            raise InputError(f"contact.profiles = {self.profiles!r} must be true or false")
+        for name in ("wheel_profile", "rail_profile", "rail_inclination"):
+            if not isinstance(getattr(self, name), str):
+                raise InputError(f"contact.{name} = {getattr(self, name)!r} must be a string")
+        for name, strict in (("track_gauge_m", True), ("flange_back_m", True), ("conicity_amplitude_m", False)):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or \
+                    (v <= 0 if strict else v < 0):
+                raise InputError(f"contact.{name} = {v!r} must be a finite number {'>' if strict else '>='} 0")
+            object.__setattr__(self, name, float(v))
+        if self.conicity_amplitude_m > 0.012:
+            raise InputError(f"contact.conicity_amplitude_m = {self.conicity_amplitude_m!r} must be at most 0.012 m "
+                             "(the contact table's range)")
 
     @property
     def is_linear(self) -> bool:
-        """True for the paper's model: linear creep, no flange (the linear engine runs it)."""
-        return self.creep_law == "linear" and not self.flange_contact
+        """True for the paper's model: linear creep, no flange, no profiles (the linear engine runs it)."""
+        return self.creep_law == "linear" and not self.flange_contact and not self.profiles
+
+    @property
+    def initial_slope(self) -> float:
+        """g'(0) of the creep law: what the creep coefficient f = kappa Q is multiplied by in the
+        contact's linearisation (1 for linear and Vermeulen-Johnson, (k_A + k_S)/2 for Polach)."""
+        if self.creep_law == "polach":
+            return 0.5 * (self.polach_k_a + self.polach_k_s)
+        return 1.0
+
+    def linearised(self, vehicle):
+        """The linear model of this contact's linearisation in force: ``vehicle`` (BogieParameters,
+        Vehicle or VehicleModel) with kappa times g'(0) (unchanged, the same object, where g'(0) = 1).
+        Everything a nonlinear run takes from "the linear model" (the critical speed, the hunting
+        frequency, the warm-up, the step rule, the linear reference) uses it (issue 27, defect 2)."""
+        slope = self.initial_slope
+        if slope == 1.0:
+            return vehicle
+        from simulator.model.vehicle import Vehicle, VehicleModel
+
+        if isinstance(vehicle, VehicleModel):
+            return VehicleModel(self.linearised(vehicle.vehicle))
+        if isinstance(vehicle, Vehicle):
+            if vehicle.parameters is not None and "kappa" in vehicle.parameters:
+                return vehicle.replace(kappa=vehicle.parameters["kappa"] * slope)
+            return dataclasses.replace(vehicle, wheelsets=tuple(dataclasses.replace(w, kappa=w.kappa * slope)
+                                                                 for w in vehicle.wheelsets))
+        return vehicle.replace(kappa=vehicle.kappa * slope)
+
+    @property
+    def linearisation_note(self) -> str:
+        """A line saying which linearisation the linear references use ("" where it is the paper's)."""
+        if self.initial_slope == 1.0:
+            return ""
+        return (f"the linear references (critical speed, hunting frequency, warm-up, step, linear ref) are the "
+                f"contact's linearisation in force: creep coefficient x g'(0) = {self.initial_slope:.4g} "
+                f"({self.creep_law}, k_A = {self.polach_k_a:g}, k_S = {self.polach_k_s:g})")
+
+    @property
+    def uses_conicity_table(self) -> bool:
+        """Whether the linear model's gamma_e comes from the profiles (``conicity_amplitude_m`` > 0)."""
+        return self.conicity_amplitude_m > 0.0
+
+    def geometry(self):
+        """The profiles' :class:`~simulator.model.contact_geometry.ContactGeometry` (-12 to 12 mm, 0.05 mm;
+        computed once per process for the same files and set-up)."""
+        if self.wheel is None or self.rail is None:
+            raise InputError("contact.profiles: the wheel and rail profiles are not loaded (build the contact with "
+                             "simulator.io.profiles.with_profiles, as a scenario's contact is)")
+        return _geometry(self.wheel, self.rail, self.track_gauge_m, self.flange_back_m, self.rail_inclination)
+
+    def table(self):
+        """The :class:`~simulator.model.contact_geometry.ContactTable` the kernels interpolate."""
+        return self.geometry().table()
+
+    def equivalent_conicity(self, amplitude_m: float | None = None) -> float:
+        """The profiles' equivalent conicity at ``amplitude_m`` (default ``conicity_amplitude_m``) [-]."""
+        from simulator.model.contact_geometry import equivalent_conicity
+
+        g = self.geometry()
+        a = self.conicity_amplitude_m if amplitude_m is None else amplitude_m
+        return float(equivalent_conicity(g.lateral_shift, g.rolling_radius_difference, [a])[0])
+
+    @property
+    def clearance_m(self) -> float:
+        """The wheelset's displacement at which the flange takes over [m]: the dead band delta, or with
+        profiles the smallest shift at which a contact angle passes 0.5 rad."""
+        if not self.profiles:
+            return self.flange_clearance_m
+        fl = [v for v in self.geometry().flange_contact_shift().values() if v is not None]
+        return min(fl) if fl else 0.012
+
+    def with_conicity(self, vehicle):
+        """``vehicle`` (BogieParameters or Vehicle) with gamma_e from the profiles when
+        ``conicity_amplitude_m`` > 0, else unchanged."""
+        if not self.uses_conicity_table:
+            return vehicle
+        gamma = self.equivalent_conicity()
+        from simulator.model.vehicle import Vehicle
+
+        if isinstance(vehicle, Vehicle):
+            if vehicle.parameters is not None and "gamma_e" in vehicle.parameters:
+                return vehicle.replace(gamma_e=gamma)
+            return dataclasses.replace(vehicle, wheelsets=tuple(dataclasses.replace(w, gamma_e=gamma)
+                                                                 for w in vehicle.wheelsets))
+        return vehicle.replace(gamma_e=gamma)
 
     @property
     def description(self) -> str:
@@ -163,7 +292,13 @@ class Contact:
                                                 if self.creep_law != "linear" else "")]
         if self.creep_law == "polach":
             parts[0] += f", k_A = {self.polach_k_a:g}, k_S = {self.polach_k_s:g}"
-        if self.flange_contact:
+        if self.profiles:
+            from pathlib import Path
+
+            w = Path(self.wheel_profile).name if self.wheel_profile else "S1002"
+            r = Path(self.rail_profile).name if self.rail_profile else "UIC60 1:40"
+            parts.append(f"profiles {w} / {r} (gauge {self.track_gauge_m * 1e3:g} mm)")
+        elif self.flange_contact:
             parts.append(f"flange at {self.flange_clearance_m * 1e3:.3g} mm, {self.flange_stiffness_n_m:.3g} N/m")
         return "; ".join(parts)
 
@@ -198,3 +333,22 @@ class Contact:
 
 #: The paper's contact: linear creep forces, no flange.
 LINEAR = Contact()
+
+
+#: Contact geometries computed in this process, by the profiles' points and the set-up.
+_GEOMETRIES: dict = {}
+
+
+def _geometry(wheel, rail, gauge: float, flange_back: float, inclination: str):
+    import hashlib
+
+    from simulator.model.contact_geometry import WheelRailSetup, contact_geometry, parse_inclination
+
+    digest = hashlib.sha1(b"".join(np.ascontiguousarray(a).tobytes() for a in (wheel.y, wheel.z, rail.y, rail.z)))
+    key = (digest.hexdigest(), gauge, flange_back, inclination)
+    if key not in _GEOMETRIES:
+        if len(_GEOMETRIES) >= 8:
+            _GEOMETRIES.pop(next(iter(_GEOMETRIES)))
+        setup = WheelRailSetup(gauge_m=gauge, flange_back_m=flange_back, rail_cant_rad=parse_inclination(inclination))
+        _GEOMETRIES[key] = contact_geometry(wheel, rail, setup)
+    return _GEOMETRIES[key]
