@@ -165,13 +165,17 @@ def test_nonlinear_hunting_flags_on_cluster_equal_in_process(client, scenarios_d
     ex = sd.dask_executor(client)
     remote = sd.distributed_ensemble(s, ex, block=2)
     assert ex.report.tasks == 3
-    assert remote.summaries["hunting"] == ref
+    # the same flags, episodes and continuations (their cost is a timing: it differs)
+    cost = lambda h: {**h, "continuation": {k: v for k, v in h["continuation"].items() if k != "cost_s"}}  # noqa: E731
+    assert cost(remote.summaries["hunting"]) == cost(ref)
+    assert ref["continuation"]["realisations"] == 5
     sd.distributed_run_file(s, sd.dask_executor(client), tmp_path / "remote.h5", store="statistics", block=2)
     with open_run(tmp_path / "local.h5") as a, open_run(tmp_path / "remote.h5") as b:
         sa, sb = a.statistics, b.statistics
     assert sa["hunting_hunted"].size == 5
     assert np.array_equal(sa["hunting_hunted"], sb["hunting_hunted"])
     assert np.array_equal(sa["hunting_onset_s"], sb["hunting_onset_s"], equal_nan=True)
+    assert np.array_equal(sa["hunting_flange_contact_episode"], sb["hunting_flange_contact_episode"])
 
 
 def test_failed_cluster_run_leaves_a_partial_that_resume_completes(client, scenarios_dir, tmp_path, capsys,
@@ -272,3 +276,19 @@ def test_validity_maxima_of_several_tasks_equal_in_process(client, scenarios_dir
     assert remote.max_wheelset_displacement == local.max_wheelset_displacement
     assert remote.max_creepage == local.max_creepage
     assert remote.warnings == local.warnings
+
+
+def test_a_comfort_sweep_on_the_cluster_equals_in_process(client):
+    # Issue 26: bogie sweep --comfort runs each point's comfort as a pure task: on Dask workers the
+    # same numbers as in process, point by point (predicted and simulated).
+    from simulator.cli.sweep import _comfort
+
+    s = load_scenario("coach-y32-yaw-damper-sweep").with_overrides(
+        {"simulation.realisations": 2, "simulation.duration_s": 10.0})
+    import dataclasses
+
+    s = dataclasses.replace(s, sweep={"vehicle.c_yd": [0.0, 250e3]})
+    local = _comfort(s, None, None)
+    remote = _comfort(s, sd.dask_executor(client), None)
+    assert [r["overrides"] for r in local] == [{"vehicle.c_yd": 0.0}, {"vehicle.c_yd": 250e3}]
+    assert json.dumps(remote, sort_keys=True) == json.dumps(local, sort_keys=True)

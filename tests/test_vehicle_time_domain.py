@@ -265,3 +265,24 @@ def test_validate_over_speeds_takes_a_vehicle(capsys):
                  "4", "--json", "--quiet"]) in (0, 1)
     d = json.loads(capsys.readouterr().out)
     assert d["critical_speed_km_h"] == pytest.approx(432.3547, abs=1e-3) and len(d["points"]) == 2
+
+
+@pytest.mark.parametrize("method", ["rk4", "exact"])
+def test_a_growth_run_of_the_papers_bogie_as_data_stops_where_the_paper_does(method):
+    # Expected: the paper's bogie's own growth run (--allow-unstable at 300 km/h, above its 258.85
+    # km/h critical speed) on the same track (same grid: dt and n_a agree, asserted): every
+    # realisation leaves the 7.5 mm flange clearance at the same step, and the validity maxima
+    # agree to the kernels' rounding (1e-9 relative: the dense and the generated kernels sum in
+    # another order, and the growth amplifies the difference by e^(sigma t) ~ 1e3 over 1 s).
+    runs = []
+    for p in (Y32, y32_vehicle(Y32)):
+        plan = plan_run(p, 300 / 3.6, PSD, realisations=8, duration=20.0, warm_up=0.0, allow_unstable=True,
+                        method=method)
+        runs.append((plan, run_ensemble(plan, [])))
+    (pa, a), (pb, b) = runs
+    assert (pa.dt, pa.input_offsets) == (pb.dt, pb.input_offsets)
+    assert np.all(np.isfinite(a.growth_stop_time))               # every realisation stopped
+    assert np.array_equal(a.growth_stop_time, b.growth_stop_time)
+    assert b.max_wheelset_displacement == pytest.approx(a.max_wheelset_displacement, rel=1e-9)
+    assert b.max_creepage == pytest.approx(a.max_creepage, rel=1e-9)
+    assert [w for w in a.warnings] == [w for w in b.warnings]

@@ -192,10 +192,8 @@ def test_bad_descriptions_are_refused_in_one_line(change, words):
     (["predict", "--set", "c_yd=0"], "is a parameter of coach-y32, not of vehicle.model = 'y32-bogie'"),
     (["predict", "--set", "vehicle.model=coach-y32", "--outputs", "frame_acceleration_centre"],
      "unknown output 'frame_acceleration_centre'"),
-    (["assess", "--set", "vehicle.model=coach-y32", "--speeds", "100:110:10", "--quiet"],
-     "runs the paper's bogie (y32-bogie) only"),
-    (["simulate", "--set", "vehicle.model=coach-y32", "--nonlinear", "--quiet"],
-     "the nonlinear contact (creep vermeulen-johnson"),
+    (["figures", "--set", "vehicle.model=coach-y32", "--quiet"],
+     "runs the paper's bogie (y32-bogie) only (the paper's figures are of the paper's bogie)"),
     (["vehicles", "tram"], "unknown vehicle 'tram'"),
 ])
 def test_bad_vehicle_input_on_the_command_line(argv, words, capsys):

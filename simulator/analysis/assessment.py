@@ -60,17 +60,70 @@ def limits(params, alpha: float = 1.0) -> dict:
     (Sigma Y)_lim = 1/2 alpha (10 + 2 Q0/3) kN with Q0 = Q, the static wheel
     force, in kN (EN 14363 as recalled; the r.m.s. limits are half the peak
     limits of UIC 518 and Prud'homme's 10 + P/3, P = 2 Q0 the axle load).
+    Any other vehicle: m+ of each frame (its mass and those of the wheelsets its
+    elements join it to) and Q0 of each wheelset, the strictest limit of each
+    (the heaviest bogie, the lightest wheel load).
 
     Parameters
     ----------
-    params : BogieParameters
+    params : BogieParameters or Vehicle
     alpha : float
         1 for passenger vehicles and locomotives, 0.85 for freight wagons.
     """
-    m_plus_t = (params.m_b + 2.0 * params.m_0) / 1000.0
-    q0_kn = params.Q / 1000.0
+    from simulator.model.vehicle import as_model
+
+    model = as_model(params)
+    if model is None:
+        m_plus_t = (params.m_b + 2.0 * params.m_0) / 1000.0
+        q0_kn = params.Q / 1000.0
+    else:
+        m_plus_t = max(bogie_masses(model.vehicle).values()) / 1000.0
+        q0_kn = min(w.Q for w in model.vehicle.wheelsets) / 1000.0
     return {"frame_acceleration_m_s2": 0.5 * (12.0 - m_plus_t / 5.0),
             "guiding_force_n": 0.5 * alpha * (10.0 + 2.0 * q0_kn / 3.0) * 1000.0}
+
+
+def bogie_masses(vehicle) -> dict:
+    """{frame: m+} [kg] of a vehicle: each body of kind ``frame`` with the wheelsets its elements join.
+
+    Raises
+    ------
+    InputError
+        A vehicle without a frame body that carries a wheelset (no bogie to assess).
+    """
+    wheel_bodies = {w.body for w in vehicle.wheelsets}
+    mass = {b.name: b.mass for b in vehicle.bodies}
+    out = {}
+    for b in vehicle.bodies:
+        if b.kind != "frame":
+            continue
+        joined = {e.body_b if e.body_a == b.name else e.body_a for e in vehicle.elements
+                  if b.name in (e.body_a, e.body_b)} & wheel_bodies
+        if joined:
+            out[b.name] = b.mass + sum(mass[w] for w in joined)
+    if not out:
+        raise InputError(f"vehicle {vehicle.name!r} has no body of kind 'frame' joined to a wheelset: the "
+                         "assessment's frame-acceleration limit needs the bogie mass m+")
+    return out
+
+
+def criterion_outputs(params, method: str) -> tuple:
+    """The signals of a criterion (``simplified`` or ``normal``) for the paper's bogie or any vehicle:
+    the lateral acceleration of every frame above its front and rear wheelsets, or the guiding force of
+    every wheelset."""
+    from simulator.model.vehicle import as_model
+
+    model = as_model(params)
+    if model is None:
+        return CRITERIA[method][1]
+    if method == "normal":
+        return tuple(f"guiding_force_{w.name}" for w in model.vehicle.wheelsets)
+    kinds = {b.name: b.kind for b in model.vehicle.bodies}
+    names = tuple(p.name for p in model.points if kinds.get(p.body) == "frame" and p.location in ("front", "rear"))
+    if not names:
+        raise InputError(f"vehicle {model.vehicle.name!r} has no frame acceleration points located 'front' or "
+                         "'rear': the simplified method has no signal (use --method normal)")
+    return names
 
 
 @dataclasses.dataclass(frozen=True)
@@ -106,7 +159,8 @@ class RecordKeeper:
         self.fs = 1.0 / plan.dt
         self.q = max(1, int(self.fs // RECORD_RATE_HZ))
         self.decimator = StreamingDecimator(self.q, self.fs)  # its gain and delay; each block runs its own copy
-        self.index = [list(plan.outputs).index(o) for o in _outputs(names)]
+        have = [o.name for o in plan.outputs]
+        self.index = [have.index(n) for n in names]
         n_dec = -(-plan.n_record // self.q)
         self.dt = plan.dt * self.q
         self.records = np.full((plan.realisations, len(self.index), n_dec), np.nan)
@@ -134,12 +188,6 @@ class RecordKeeper:
         pass
 
 
-def _outputs(names):
-    from simulator.model.outputs import resolve_outputs
-
-    return resolve_outputs(list(names))
-
-
 def dominant_frequency(records: np.ndarray, dt: float) -> float:
     """Frequency [Hz] of the peak of the ensemble-mean Welch PSD of ``records`` (n_r, n) above :data:`MIN_F0_HZ`."""
     from scipy.signal import welch
@@ -161,12 +209,12 @@ class CriterionResult:
         ``frame_acceleration`` [m/s^2] or ``guiding_force`` [N].
     limit : float
     outputs : tuple of str
-        The two signals (front, rear wheelset).
-    sliding_rms : ndarray (n_r, 2, n_w)
+        The signals (the paper's bogie: front and rear wheelset; a vehicle: every bogie's or wheelset's).
+    sliding_rms : ndarray (n_r, n_s, n_w)
         Sliding r.m.s. of each realisation and signal.
     window_centre_m : ndarray (n_w,)
         Track position of every window's centre, from the start of the record [m].
-    predicted_rms : ndarray (2,) or None
+    predicted_rms : ndarray (n_s,) or None
         Linear model: frequency-domain r.m.s. of each band-passed signal.
     """
 
@@ -189,11 +237,12 @@ class CriterionResult:
         mx = self.max_per_realisation
         n = mx.size
         k = int(np.count_nonzero(mx > self.limit))
-        flat = self.sliding_rms.reshape(n, 2, -1)
+        n_s = len(self.outputs)
+        flat = self.sliding_rms.reshape(n, n_s, -1)
         ms = flat**2
         # the stationary value each window estimates: per signal, the mean over windows and realisations
         mean_ms = ms.mean(axis=(0, 2))
-        se_ms = ms.mean(axis=2).std(axis=0, ddof=1) / math.sqrt(n) if n > 1 else np.full(2, np.nan)
+        se_ms = ms.mean(axis=2).std(axis=0, ddof=1) / math.sqrt(n) if n > 1 else np.full(n_s, np.nan)
         where = [np.unravel_index(int(np.argmax(flat[i])), flat[i].shape) for i in range(n)]
         out = {
             "unit": self.unit, "limit": self.limit, "outputs": list(self.outputs),
@@ -288,12 +337,14 @@ def assess_speed(scenario, speed_m_s: float, methods=("simplified", "normal"), *
     from simulator.signals.bandpass import BandPass, sliding_mean_square
 
     st = Settings.from_scenario(scenario)
-    lim = limits(scenario.vehicle, st.alpha)
-    names = [o for m in methods for o in CRITERIA[m][1]]
+    vehicle = scenario.vehicle_model
+    lim = limits(vehicle, st.alpha)
+    signals = {m: criterion_outputs(vehicle, m) for m in methods}
+    names = [o for m in methods for o in signals[m]]
     s = scenario.with_overrides({"speed_km_h": speed_m_s * 3.6, "simulation.outputs": names})
     linear = s.contact.is_linear
     if linear:
-        vc = critical_speed(s.vehicle)
+        vc = critical_speed(vehicle)
         if vc.found and speed_m_s >= vc.speed:
             return AssessmentPoint(speed_m_s, False, math.nan, "", (math.nan, math.nan), "", st, lim, {}, math.nan,
                                    math.nan, math.nan, math.nan,
@@ -306,7 +357,9 @@ def assess_speed(scenario, speed_m_s: float, methods=("simplified", "normal"), *
     if not linear:  # did each realisation hunt (and at what frequency)?
         detector = HuntingDetector.for_plan(plan)
         consumers.append(detector)
-    f0, source = hunting_frequency(s.vehicle, speed_m_s), "the linear model's slowest-decaying mode"
+    f0, source = hunting_frequency(s.contact.linearised(vehicle), speed_m_s), ("the linear model's slowest-decaying mode"
+                                                         if plan.vehicle_model is None else
+                                                         "the linear model's hunting mode (bogie modes)")
     # the linear model's band is known now: a record too short for it is refused before the run
     geometry = _record_geometry(f0, keeper, plan, st, speed_m_s) if linear else None
     result = run_ensemble(plan, consumers, threads=threads, progress=progress, interrupted=interrupted)
@@ -323,9 +376,12 @@ def assess_speed(scenario, speed_m_s: float, methods=("simplified", "normal"), *
     gain = lambda f: band.power_gain(f) * keeper.decimator.power_gain(f)  # noqa: E731
     criteria = {}
     delay = keeper.decimator.group_delay_s(f0)
-    for j, m in enumerate(methods):
-        key, outs, unit, limit_key = CRITERIA[m]
-        x = keeper.records[:, 2 * j:2 * j + 2, :]
+    first = 0
+    for m in methods:
+        key, _, unit, limit_key = CRITERIA[m]
+        outs = signals[m]
+        x = keeper.records[:, first:first + len(outs), :]
+        first += len(outs)
         y = band.apply(x)[..., n_edge:n - n_edge]
         ms, starts = sliding_mean_square(y, dt, window_s, step_s)
         # window centres on the track: from the record's start, less the anti-alias filter's delay
@@ -334,8 +390,9 @@ def assess_speed(scenario, speed_m_s: float, methods=("simplified", "normal"), *
         if linear:
             from simulator.model.frequency_response import output_rms
 
-            pred = output_rms(plan.params, plan.speed, plan.psd, plan.effective_band_hz, outputs=list(outs),
-                              weight=gain).rms
+            pred = output_rms(plan.params, plan.speed, plan.psd, plan.effective_band_hz,
+                              outputs=list(outs) if plan.vehicle_model is None else
+                              plan.vehicle_model.resolve_outputs(list(outs)), weight=gain).rms
         criteria[m] = CriterionResult(key, unit, lim[limit_key], outs, np.sqrt(ms), centre, pred)
     notes = []
     if not linear:
@@ -415,7 +472,7 @@ def assess(scenario, speeds_m_s, method: str = "both", *, threads=None, progress
     speeds = [float(v) for v in speeds_m_s]
     limit = math.inf  # the speeds at or above it are reported, not run
     if scenario.contact.is_linear:
-        vc = critical_speed(scenario.vehicle)
+        vc = critical_speed(scenario.vehicle_model)
         if vc.found and all(v >= vc.speed for v in speeds):
             raise InputError(f"no speed of {', '.join(f'{v * 3.6:g}' for v in speeds)} km/h is below the linear "
                              f"critical speed {vc.speed * 3.6:.2f} km/h: the linear model has nothing to assess "

@@ -15,7 +15,8 @@ of limit cycles. Its lowest speed is the **nonlinear critical speed**.
   equilibrium would never leave itself): the motion stays straight until the
   straight run loses stability;
 * at every speed the bogie is integrated in windows until the amplitude
-  (the largest ``|y_1 - eta_1|`` of the front wheelset in a window) settles: it
+  (the largest ``|y_1 - eta_1|`` of the front wheelset in a window; any other
+  vehicle: of the wheelset whose is largest) settles: it
   changes by less than 1 % (+ 20 micrometres) between windows, or falls below
   a tenth of the threshold, or the time limit is reached;
 * the nonlinear critical speed is the lowest speed of the down branch whose
@@ -24,7 +25,8 @@ of limit cycles. Its lowest speed is the **nonlinear critical speed**.
   cycle, until the bracket is at most ``resolution_km_h`` wide.
 
 The integration is the ensemble engine's nonlinear model
-(:class:`simulator.engine.nonlinear.NonlinearModel`) on one lane, with the
+(:class:`simulator.engine.nonlinear.NonlinearModel`, any other vehicle
+:class:`~simulator.engine.nonlinear.VehicleNonlinearModel`) on one lane, with the
 step rule of a run at that speed.
 """
 
@@ -41,6 +43,9 @@ from simulator.errors import InputError
 LIMIT_CYCLE_THRESHOLD_M = 5e-4
 #: A linear (unsaturated) motion above this amplitude grows without bound [m].
 UNBOUNDED_M = 0.1
+#: With profiles, the amplitudes [m] at which the linear critical speed is also given (the profiles'
+#: equivalent conicity there).
+PROFILE_AMPLITUDES_M = (1e-3, 3e-3)
 #: Lateral disturbance of the wheelsets at every speed of the up branch [m] (10 um: far below the
 #: limit cycles, so that it can only grow where the straight run is unstable).
 UP_KICK_M = 1e-5
@@ -114,6 +119,9 @@ class Bifurcation:
     threshold_m: float
     contact: object
     notes: list
+    #: With profiles: the linear critical speed [m/s] at the profiles' equivalent conicity at 1 and 3 mm,
+    #: [(amplitude_m, conicity, speed)].
+    linear_at_conicity: list = dataclasses.field(default_factory=list)
 
     def as_dict(self) -> dict:
         """The JSON of ``bogie bifurcation --json``."""
@@ -123,10 +131,12 @@ class Bifurcation:
         return {"linear_critical_speed_km_h": kmh(self.linear_critical_speed),
                 "nonlinear_critical_speed_km_h": kmh(self.nonlinear_critical_speed),
                 "resolution_km_h": kmh(self.resolution), "threshold_m": self.threshold_m,
-                "contact": dataclasses.asdict(self.contact),
+                "contact": self.contact.as_dict(),
                 "branches": [{"direction": d, "points": [p.as_dict() for p in pts]}
                              for d, pts in self.branches.items()],
-                "notes": list(self.notes)}
+                "notes": list(self.notes),
+                **({"linear_at_conicity": [{"amplitude_m": a, "conicity": g, "critical_speed_km_h": kmh(v)}
+                                           for a, g, v in self.linear_at_conicity]} if self.linear_at_conicity else {})}
 
 
 class _Follower:
@@ -137,18 +147,33 @@ class _Follower:
         self.params, self.contact = params, contact
         self.window_s, self.max_time_s = float(window_s), float(max_time_s)
         self.threshold_m = float(threshold_m)
-        self.x = np.zeros((12, 1))
+        from simulator.engine.nonlinear import contact_vehicle
+
+        self.vehicle = contact_vehicle(params, contact)
+        if self.vehicle is None:
+            self.rows = [2, 4]
+        else:
+            self.rows = [iy for iy, _ in self.vehicle.wheelset_coordinates]
+        self.x = np.zeros((12 if self.vehicle is None else self.vehicle.n_states, 1))
 
     def _model(self, V: float):
         from simulator.engine import integrators
-        from simulator.engine.nonlinear import NonlinearModel, flange_stability_limit
+        from simulator.engine.nonlinear import NonlinearModel, VehicleNonlinearModel, flange_stability_limit
         from simulator.model.matrices import state_space
         from simulator.model.outputs import resolve_outputs
 
-        ss = state_space(self.params, V)
-        dt = integrators.default_dt(ss, self.params.a, V, "rk4")
+        veh = self.vehicle
+        # the step rule of the contact's linearisation (as a run's plan)
+        lin = self.contact.linearised(self.params if veh is None else veh)
+        ss = state_space(lin, V) if veh is None else lin.state_space(V)
+        dt = integrators.default_dt(ss, self.params.a if veh is None else veh.input_offsets_m, V, "rk4")
         dt = min(dt, 0.5 * flange_stability_limit(self.params, V, self.contact))
-        return NonlinearModel(self.params, V, self.contact, dt, resolve_outputs("wheelset_track_displacement_front"))
+        if veh is None:
+            return NonlinearModel(self.params, V, self.contact, dt,
+                                  resolve_outputs("wheelset_track_displacement_front"))
+        # every wheelset's displacement (ideal track: every input row 0)
+        outs = veh.resolve_outputs("wheelset_track_displacement")
+        return VehicleNonlinearModel(veh, V, self.contact, dt, tuple(outs), (0,) * len(veh.inputs))
 
     def settle(self, V: float) -> BranchPoint:
         """Integrate at V [m/s] from the current state until the amplitude settles; the point.
@@ -169,7 +194,8 @@ class _Follower:
             res = model.advance(eta, 1, self.x, n, out=True)
             t += n * model.dt
             j += 1
-            d = res.out[:, 0, 0]
+            # the paper's front wheelset; a vehicle's wheelset that moves most
+            d = res.out[:, int(np.argmax(np.max(np.abs(res.out[:, :, 0]), axis=0))), 0]
             amp = float(np.max(np.abs(d)))
             if not math.isfinite(amp) or amp > UNBOUNDED_M:
                 amp, freq = math.inf, math.nan
@@ -186,13 +212,13 @@ class _Follower:
                     settled = True
                     break
             prev = amp
-        flange = bool(self.contact.flange_contact and amp > self.contact.flange_clearance_m)
+        flange = bool((self.contact.flange_contact or self.contact.profiles) and amp > self.contact.clearance_m)
         return BranchPoint(float(V), amp, freq, flange, settled, t, self.threshold_m)
 
     def kick(self, size_m: float) -> None:
-        """Disturb both wheelsets laterally by ``size_m`` when the motion is smaller than that."""
-        if float(np.max(np.abs(self.x[[2, 4], 0]))) < size_m:
-            self.x[[2, 4], 0] += size_m
+        """Disturb every wheelset laterally by ``size_m`` when the motion is smaller than that."""
+        if float(np.max(np.abs(self.x[self.rows, 0]))) < size_m:
+            self.x[self.rows, 0] += size_m
 
 
 def bifurcation(params, contact, speeds, *, threshold_m: float = LIMIT_CYCLE_THRESHOLD_M,
@@ -202,7 +228,9 @@ def bifurcation(params, contact, speeds, *, threshold_m: float = LIMIT_CYCLE_THR
 
     Parameters
     ----------
-    params : BogieParameters
+    params : BogieParameters or Vehicle
+        The paper's bogie, or any vehicle (the contact on every wheelset; the amplitude is that
+        of the wheelset that moves most).
     contact : Contact
         A linear contact gives no limit cycle: below V_c the motion decays, above it
         it grows without bound (reported as unbounded).
@@ -213,7 +241,7 @@ def bifurcation(params, contact, speeds, *, threshold_m: float = LIMIT_CYCLE_THR
     resolution_km_h : float
         Width of the final bracket of the nonlinear critical speed [km/h], > 0.
     perturbation_m : float
-        Lateral displacement of both wheelsets that starts the down branch [m].
+        Lateral displacement of every wheelset that starts the down branch [m].
     window_s, max_time_s : float
         Settling window and time limit per speed [s].
     progress : callable, optional
@@ -229,9 +257,9 @@ def bifurcation(params, contact, speeds, *, threshold_m: float = LIMIT_CYCLE_THR
     if isinstance(threshold_m, bool) or not (isinstance(threshold_m, (int, float)) and math.isfinite(threshold_m)
                                              and threshold_m > 0):
         raise InputError(f"threshold {threshold_m!r} m must be finite and > 0")
-    vc = critical_speed(params, v_max=900 / 3.6)
+    vc = critical_speed(contact.linearised(params), v_max=900 / 3.6)
     vc_lin = vc.speed if vc.found else math.nan
-    notes = []
+    notes = [contact.linearisation_note] if contact.linearisation_note else []
     if math.isfinite(vc_lin) and v[-1] <= vc_lin:
         notes.append(f"the top speed {v[-1] * 3.6:.4g} km/h is below the linear critical speed "
                      f"{vc_lin * 3.6:.4g} km/h: the down branch starts from a perturbation, not from hunting above V_c")
@@ -246,7 +274,7 @@ def bifurcation(params, contact, speeds, *, threshold_m: float = LIMIT_CYCLE_THR
 
     # down from a perturbed state
     down = _Follower(params, contact, window_s, max_time_s, threshold_m)
-    down.x[[2, 4], 0] = perturbation_m
+    down.x[down.rows, 0] = perturbation_m
     branch_down, states = [], {}
     for s in reversed(v):
         pt = down.settle(s)
@@ -287,7 +315,15 @@ def bifurcation(params, contact, speeds, *, threshold_m: float = LIMIT_CYCLE_THR
         if not math.isfinite(lo):
             v_nl = math.nan
     branch_down.sort(key=lambda p: -p.speed)  # the refinement's points in their place along the branch
-    return Bifurcation(vc_lin, v_nl, res, {"down": branch_down, "up": branch_up}, threshold_m, contact, notes)
+    at_conicity = []
+    if contact.profiles:  # the linear model the profiles linearise to, at two amplitudes (issue 25)
+        for a in PROFILE_AMPLITUDES_M:
+            g = contact.equivalent_conicity(a)
+            lin = critical_speed(contact.linearised(
+                dataclasses.replace(contact, conicity_amplitude_m=a).with_conicity(params)), v_max=900 / 3.6)
+            at_conicity.append((a, g, lin.speed if lin.found else math.nan))
+    return Bifurcation(vc_lin, v_nl, res, {"down": branch_down, "up": branch_up}, threshold_m, contact, notes,
+                       at_conicity)
 
 
 def _crossing_frequency(d: np.ndarray, dt: float) -> float:

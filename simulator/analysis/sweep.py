@@ -160,7 +160,8 @@ def frequency_task(scenario_text: str, overrides: dict[str, Any]) -> dict[str, A
     from simulator.model.stability import critical_speed
 
     s = point_scenario(scenario_text, overrides)
-    p, V = s.vehicle_model, s.speed_m_s
+    # the linear model (a nonlinear contact's linearisation in force: kappa g'(0))
+    p, V = s.contact.linearised(s.vehicle_model), s.speed_m_s
     vc = critical_speed(p, v_max=900 / 3.6)
     stable = not (vc.found and V >= vc.speed)
     if stable and s.vehicle_name == "y32-bogie":

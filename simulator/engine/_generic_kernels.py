@@ -22,6 +22,36 @@ LANES = 32
 _PJIT = dict(parallel=True, cache=True, nogil=True, fastmath={"contract"}, error_model="numpy", boundscheck=False)
 
 
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False)
+def _load_block(x, sumsq, vmax, l0, xs, sq, vm0, vm1, want_vmax):
+    """A block's lanes l0 .. l0 + LANES of the state, the sums of squares and the validity maxima."""
+    for i in range(xs.shape[0]):
+        for l in range(LANES):
+            xs[i, l] = x[i, l0 + l]
+    for i in range(sq.shape[0]):
+        for l in range(LANES):
+            sq[i, l] = sumsq[i, l0 + l]
+    if want_vmax:
+        for l in range(LANES):
+            vm0[l] = vmax[0, l0 + l]
+            vm1[l] = vmax[1, l0 + l]
+
+
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False)
+def _store_block(x, sumsq, vmax, l0, xs, sq, vm0, vm1, want_vmax):
+    """:func:`_load_block`'s arrays back into the lanes."""
+    for i in range(xs.shape[0]):
+        for l in range(LANES):
+            x[i, l0 + l] = xs[i, l]
+    for i in range(sq.shape[0]):
+        for l in range(LANES):
+            sumsq[i, l0 + l] = sq[i, l]
+    if want_vmax:
+        for l in range(LANES):
+            vmax[0, l0 + l] = vm0[l]
+            vmax[1, l0 + l] = vm1[l]
+
+
 @njit(**_PJIT)
 def linear_map_chunk(x, eta, offs, s, n_steps, phi, g, c, d, out, states, sumsq, vmax, want_out, want_states,
                      want_vmax, wy, wpsi, n_q, inv_v):
@@ -46,16 +76,7 @@ def linear_map_chunk(x, eta, offs, s, n_steps, phi, g, c, d, out, states, sumsq,
         sq = np.empty((ny, LANES))
         vm0 = np.zeros(LANES)
         vm1 = np.zeros(LANES)
-        for i in range(n):
-            for l in range(LANES):
-                xs[i, l] = x[i, l0 + l]
-        for i in range(ny):
-            for l in range(LANES):
-                sq[i, l] = sumsq[i, l0 + l]
-        if want_vmax:
-            for l in range(LANES):
-                vm0[l] = vmax[0, l0 + l]
-                vm1[l] = vmax[1, l0 + l]
+        _load_block(x, sumsq, vmax, l0, xs, sq, vm0, vm1, want_vmax)
         for k in range(n_steps):
             for m in range(M):
                 for j in range(K):
@@ -110,13 +131,216 @@ def linear_map_chunk(x, eta, offs, s, n_steps, phi, g, c, d, out, states, sumsq,
             for i in range(n):
                 for l in range(LANES):
                     xs[i, l] = xn[i, l]
-        for i in range(n):
-            for l in range(LANES):
-                x[i, l0 + l] = xs[i, l]
-        for i in range(ny):
-            for l in range(LANES):
-                sumsq[i, l0 + l] = sq[i, l]
-        if want_vmax:
-            for l in range(LANES):
-                vmax[0, l0 + l] = vm0[l]
-                vmax[1, l0 + l] = vm1[l]
+        _store_block(x, sumsq, vmax, l0, xs, sq, vm0, vm1, want_vmax)
+
+
+#: Columns of the per-wheelset contact operands ``cw`` of :func:`nonlinear_rk4_chunk`.
+CW_F, CW_E, CW_GER, CW_U, CW_DELTA, CW_KF, CW_INV_M, CW_INV_I, CW_Q, CW_INV_R = range(10)
+_JIT = dict(cache=True, nogil=True, fastmath={"contract"}, error_model="numpy", boundscheck=False)
+
+
+@njit(**_JIT)
+def _saturation_ratio(u, law, k_a, k_s):
+    """h(u) = g(u)/u of :func:`simulator.model.contact.saturation_ratio` (law 0 linear, 1 VJ, 2 Polach)."""
+    if law == 0:
+        return 1.0
+    if law == 1:
+        return 1.0 - u / 3.0 + u * u / 27.0 if u < 3.0 else 1.0 / u
+    eps = 0.25 * np.pi * u
+    za = k_a * eps
+    zs = k_s * eps
+    atan_z = 1.0 - zs * zs / 3.0 if zs < 1e-4 else np.arctan(zs) / zs
+    return 0.5 * (k_a / (1.0 + za * za) + k_s * atan_z)
+
+
+@njit(**_JIT)
+def _nonlinear_derivative(xt, u, a, wy, wpsi, n_q, cw, law, k_a, k_s, inv_v, dx, lat, tab, tab_d0, tab_inv_h):
+    """dx = A_s xt + the contact forces of every wheelset (lat: each wheelset's lateral force, Sigma Y).
+
+    With a contact table (``tab`` non-empty: rows over d = y - eta from ``tab_d0`` every
+    1 / ``tab_inv_h``, columns Delta r / 2, tan delta_L, tan delta_R, 1 / cos delta_L, 1 / cos delta_R,
+    interpolated linearly, clamped at the ends): per wheel the lateral creepage in its contact
+    plane (y'/V - psi) / cos delta, its normal load Q / cos delta, the longitudinal creepage
+    +-(e psi'/V + (Delta r / 2) / r), each wheel saturated on its own; the lateral force
+    -f xi_y (h_L + h_R) + Q (tan delta_L - tan delta_R) (creep forces projected back from the
+    contact planes, and the normal forces' lateral components), the yaw moment
+    -e f xi_x (h_L + h_R).
+    """
+    n = xt.shape[0]
+    lanes = xt.shape[1]
+    for i in range(n):
+        for l in range(lanes):
+            dx[i, l] = 0.0
+        for j in range(n):
+            c = a[i, j]
+            if c != 0.0:
+                for l in range(lanes):
+                    dx[i, l] += c * xt[j, l]
+    n_tab = tab.shape[0]
+    if n_tab > 0:
+        top = n_tab - 1.0
+        for w in range(wy.size):
+            iy = wy[w]
+            ip = wpsi[w]
+            f = cw[w, CW_F]
+            e = cw[w, CW_E]
+            us = cw[w, CW_U]
+            q = cw[w, CW_Q]
+            inv_r = cw[w, CW_INV_R]
+            im = cw[w, CW_INV_M]
+            ii = cw[w, CW_INV_I]
+            for l in range(lanes):
+                d = xt[iy, l] - u[w, l]
+                t = (d - tab_d0) * tab_inv_h
+                t = 0.0 if t < 0.0 else (top if t > top else t)
+                k = int(t)
+                k = n_tab - 2 if k > n_tab - 2 else k
+                fr = t - k
+                g = 1.0 - fr
+                half_dr = g * tab[k, 0] + fr * tab[k + 1, 0]
+                tan_l = g * tab[k, 1] + fr * tab[k + 1, 1]
+                tan_r = g * tab[k, 2] + fr * tab[k + 1, 2]
+                sec_l = g * tab[k, 3] + fr * tab[k + 1, 3]
+                sec_r = g * tab[k, 4] + fr * tab[k + 1, 4]
+                xi_y = xt[n_q + iy, l] * inv_v - xt[ip, l]
+                xi_x = e * xt[n_q + ip, l] * inv_v + half_dr * inv_r
+                s_l = xi_y * sec_l
+                s_r = xi_y * sec_r
+                h_l = _saturation_ratio(us * np.sqrt(xi_x * xi_x + s_l * s_l) / sec_l, law, k_a, k_s)
+                h_r = _saturation_ratio(us * np.sqrt(xi_x * xi_x + s_r * s_r) / sec_r, law, k_a, k_s)
+                fy = -f * xi_y * (h_l + h_r) + q * (tan_l - tan_r)
+                lat[w, l] = fy
+                dx[n_q + iy, l] += im * fy
+                dx[n_q + ip, l] += ii * (-e * f * xi_x * (h_l + h_r))
+        return
+    for w in range(wy.size):
+        iy = wy[w]
+        ip = wpsi[w]
+        f = cw[w, CW_F]
+        e = cw[w, CW_E]
+        ger = cw[w, CW_GER]
+        us = cw[w, CW_U]
+        delta = cw[w, CW_DELTA]
+        kf = cw[w, CW_KF]
+        im = cw[w, CW_INV_M]
+        ii = cw[w, CW_INV_I]
+        for l in range(lanes):
+            xi_y = xt[n_q + iy, l] * inv_v - xt[ip, l]
+            d = xt[iy, l] - u[w, l]
+            xi_x = e * xt[n_q + ip, l] * inv_v + ger * d
+            h = _saturation_ratio(us * np.sqrt(xi_x * xi_x + xi_y * xi_y), law, k_a, k_s)
+            fl = kf * max(abs(d) - delta, 0.0)
+            fl = fl if d >= 0.0 else -fl
+            fy = -2.0 * f * h * xi_y - fl
+            lat[w, l] = fy
+            dx[n_q + iy, l] += im * fy
+            dx[n_q + ip, l] += ii * (-2.0 * f * e * h * xi_x)
+
+
+@njit(**_PJIT)
+def nonlinear_rk4_chunk(x, eta, offs, n_steps, a, wy, wpsi, n_q, cw, law, k_a, k_s, r, dt, out, states, sumsq,
+                        vmax, want_out, want_states, want_vmax, inv_v, tab, tab_d0, tab_inv_h):
+    """Classical RK4 steps of any vehicle with a nonlinear contact on every wheelset.
+
+    x' = a x + (the contact forces), a (n, n) the first-order matrix of the suspension alone
+    (no creep); wheelset w is coordinates wy[w] (lateral) and wpsi[w] (yaw) and input w, read at
+    rows 2 k + offs[w] (start), + 1 (half step), + 2 (end) of eta. cw (K, 10): per wheelset
+    f = kappa Q, e, gamma_e / r, kappa / mu, the flange clearance and stiffness (0: none), 1/m and
+    1/I of its body, Q, 1/r; law 0 linear, 1 Vermeulen-Johnson, 2 Polach (k_a, k_s); ``tab``
+    (n, 5) a contact table (0 rows: the cone and the dead-band flange; see
+    :func:`_nonlinear_derivative`). Outputs
+    y = r z at the start of every step, z = [x (n), u (K), x' (n), Sigma Y (K)]; other arguments
+    as :func:`linear_map_chunk`.
+    """
+    n = x.shape[0]
+    K = offs.size
+    ny = r.shape[0]
+    h = dt
+    h2 = 0.5 * dt
+    h6 = dt / 6.0
+    for blk in prange(x.shape[1] // LANES):
+        l0 = blk * LANES
+        xs = np.empty((n, LANES))
+        xt = np.empty((n, LANES))
+        kk = np.empty((n, LANES))
+        acc = np.empty((n, LANES))
+        u0 = np.empty((K, LANES))
+        uh = np.empty((K, LANES))
+        u1 = np.empty((K, LANES))
+        lat = np.empty((K, LANES))
+        lat0 = np.empty((K, LANES))
+        y = np.empty(LANES)
+        sq = np.empty((ny, LANES))
+        vm0 = np.zeros(LANES)
+        vm1 = np.zeros(LANES)
+        _load_block(x, sumsq, vmax, l0, xs, sq, vm0, vm1, want_vmax)
+        for k in range(n_steps):
+            for j in range(K):
+                r0 = 2 * k + offs[j]
+                for l in range(LANES):
+                    u0[j, l] = eta[r0, l0 + l]
+                    uh[j, l] = eta[r0 + 1, l0 + l]
+                    u1[j, l] = eta[r0 + 2, l0 + l]
+            if want_states:
+                for i in range(n):
+                    for l in range(LANES):
+                        states[k, i, l0 + l] = xs[i, l]
+            if want_vmax:
+                for j in range(K):
+                    iy = wy[j]
+                    ip = wpsi[j]
+                    for l in range(LANES):
+                        dv = abs(xs[iy, l] - u0[j, l])
+                        vm0[l] = dv if dv > vm0[l] else vm0[l]
+                        dv = abs(xs[n_q + iy, l] * inv_v - xs[ip, l])
+                        vm1[l] = dv if dv > vm1[l] else vm1[l]
+            # stage 1 (its derivative and forces are the outputs' x' and Sigma Y)
+            _nonlinear_derivative(xs, u0, a, wy, wpsi, n_q, cw, law, k_a, k_s, inv_v, kk, lat0, tab, tab_d0, tab_inv_h)
+            for i in range(ny):
+                for l in range(LANES):
+                    y[l] = 0.0
+                for jj in range(n):
+                    c = r[i, jj]
+                    if c != 0.0:
+                        for l in range(LANES):
+                            y[l] += c * xs[jj, l]
+                    c = r[i, n + K + jj]
+                    if c != 0.0:
+                        for l in range(LANES):
+                            y[l] += c * kk[jj, l]
+                for j in range(K):
+                    c = r[i, n + j]
+                    if c != 0.0:
+                        for l in range(LANES):
+                            y[l] += c * u0[j, l]
+                    c = r[i, 2 * n + K + j]
+                    if c != 0.0:
+                        for l in range(LANES):
+                            y[l] += c * lat0[j, l]
+                for l in range(LANES):
+                    sq[i, l] += y[l] * y[l]
+                if want_out:
+                    for l in range(LANES):
+                        out[k, i, l0 + l] = y[l]
+            for i in range(n):
+                for l in range(LANES):
+                    acc[i, l] = kk[i, l]
+                    xt[i, l] = xs[i, l] + h2 * kk[i, l]
+            # stage 2
+            _nonlinear_derivative(xt, uh, a, wy, wpsi, n_q, cw, law, k_a, k_s, inv_v, kk, lat, tab, tab_d0, tab_inv_h)
+            for i in range(n):
+                for l in range(LANES):
+                    acc[i, l] += 2.0 * kk[i, l]
+                    xt[i, l] = xs[i, l] + h2 * kk[i, l]
+            # stage 3
+            _nonlinear_derivative(xt, uh, a, wy, wpsi, n_q, cw, law, k_a, k_s, inv_v, kk, lat, tab, tab_d0, tab_inv_h)
+            for i in range(n):
+                for l in range(LANES):
+                    acc[i, l] += 2.0 * kk[i, l]
+                    xt[i, l] = xs[i, l] + h * kk[i, l]
+            # stage 4
+            _nonlinear_derivative(xt, u1, a, wy, wpsi, n_q, cw, law, k_a, k_s, inv_v, kk, lat, tab, tab_d0, tab_inv_h)
+            for i in range(n):
+                for l in range(LANES):
+                    xs[i, l] += h6 * (acc[i, l] + kk[i, l])
+        _store_block(x, sumsq, vmax, l0, xs, sq, vm0, vm1, want_vmax)

@@ -164,20 +164,37 @@ class Chunk:
         return self._states
 
 
-def _stopped_chunk(realisations, j, m, y_out, rows, s, n_a, n_r, states, stop_step, fill=np.nan) -> "Chunk":
-    """A growth run's chunk with explicit arrays, ``fill`` from each stopped realisation's stop step on."""
+def _stopped_chunk(realisations, j, m, y_out, rows, s, n_a, n_r, states, stop_step, fill=np.nan,
+                   inputs=None) -> "Chunk":
+    """A growth run's chunk with explicit arrays, ``fill`` from each stopped realisation's stop step on.
+
+    ``inputs``: a vehicle's ``(names, row offsets)`` (None: the paper's bogie, front at n_a, rear at 0)."""
     outputs = np.ascontiguousarray(y_out[:m, :, :n_r].transpose(2, 1, 0)) if y_out is not None else None
-    front = np.ascontiguousarray(rows[n_a:n_a + s * m:s, :n_r].T)
-    rear = np.ascontiguousarray(rows[0:s * m:s, :n_r].T)
+    names, offsets = inputs if inputs is not None else (("eta_front", "eta_rear"), (n_a, 0))
+    eta = {name: np.ascontiguousarray(rows[o:o + s * m:s, :n_r].T) for name, o in zip(names, offsets)}
     st = np.ascontiguousarray(states[:m, :, :n_r].transpose(2, 1, 0)) if states is not None else None
     for lane in np.nonzero(stop_step >= 0)[0]:
         k0 = max(0, int(stop_step[lane]) - j)
         for a in (outputs, st):
             if a is not None:
                 a[lane, :, k0:] = fill
-        front[lane, k0:] = fill
-        rear[lane, k0:] = fill
-    return Chunk(realisations, j, outputs, front, rear, st)
+        for a in eta.values():
+            a[lane, k0:] = fill
+    if inputs is None:
+        return Chunk(realisations, j, outputs, eta["eta_front"], eta["eta_rear"], st)
+    return Chunk(realisations, j, outputs, states=st, inputs=eta)
+
+
+def _track_displacements(plan, st, rows, n_r: int, m: int) -> tuple[np.ndarray, np.ndarray]:
+    """|y - eta| and |y'/V - psi| of every wheelset over a chunk's states (m, n_wheelsets, n_r)."""
+    s = plan.samples_per_step
+    model = plan.vehicle_model
+    n_q = plan.n_states // 2 if model is None else model.n_q  # (the paper's bogie has no internal states)
+    wheelsets = plan.wheelset_coordinates
+    y = np.stack([st[:, iy, :n_r] - rows[o:o + s * m:s, :n_r] for (iy, _), o in zip(wheelsets, plan.input_offsets)],
+                 axis=1)
+    c = np.stack([st[:, n_q + iy, :n_r] / plan.speed - st[:, ip, :n_r] for iy, ip in wheelsets], axis=1)
+    return np.abs(y), np.abs(c)
 
 
 @dataclasses.dataclass
@@ -321,7 +338,7 @@ class EnsembleResult:
             **({} if getattr(p, "vehicle_model", None) is None else {"vehicle": p.vehicle_model.vehicle.name,
                                                    "inputs": list(p.input_names)}),
             "notes": list(p.notes), "warnings": list(self.warnings),
-            **({} if p.linear else {"model": "nonlinear contact", "contact": dataclasses.asdict(p.contact),
+            **({} if p.linear else {"model": "nonlinear contact", "contact": p.contact.as_dict(),
                                     **self.summaries}),
             "timings_s": self.timings,
         }
@@ -359,7 +376,8 @@ def predicted_rms(plan: RunPlan) -> np.ndarray:
     """Frequency-domain r.m.s. (n_y,) of the plan's outputs over its effective band (eq. 18)."""
     from simulator.model.frequency_response import output_rms
 
-    return output_rms(plan.params, plan.speed, plan.psd, plan.effective_band_hz, outputs=plan.outputs).rms
+    p = plan.linear_params if hasattr(plan, "linear_params") else plan.params
+    return output_rms(p, plan.speed, plan.psd, plan.effective_band_hz, outputs=plan.outputs).rms
 
 
 def expected_mean_square(plan: RunPlan) -> np.ndarray:
@@ -671,6 +689,8 @@ def run_ensemble(
             model.advance(rows, n_a, x, m, sumsq=scratch, threads=threads)
             t_engine += time.perf_counter() - tb
             k += m
+            if interrupted is not None and interrupted():  # the warm-up polls too (issue 28: SIGINT for 294 s)
+                raise KeyboardInterrupt
         tb = time.perf_counter()
         sumsq = np.zeros((n_y, lanes))
         # The validity maxima accumulate in the kernels, for every block; a growth run keeps the
@@ -696,12 +716,15 @@ def run_ensemble(
             tc = time.perf_counter()
             if growth:
                 # Flange contact is about the wheelset's displacement relative to its rail.
-                if alive.any():
+                y, creep = _track_displacements(plan, st, rows, n_r, m)
+                if alive.any() and plan.vehicle_model is None:  # the paper's bogie: its generated kernel
                     y_chunk, c_chunk = validity_maxima(st, rows, n_a, s, alive, 1.0 / plan.speed)
                     max_y, max_creep = max(max_y, y_chunk), max(max_creep, c_chunk)
-                rel_front = st[:, 2, :n_r] - rows[n_a:n_a + s * m:s, :n_r]
-                rel_rear = st[:, 4, :n_r] - rows[0:s * m:s, :n_r]
-                y = np.abs(np.stack([rel_front, rel_rear], axis=1))
+                elif plan.vehicle_model is not None:
+                    live = alive[None, None, :] & np.isfinite(y)
+                    if live.any():
+                        max_y = max(max_y, float(y[live].max()))
+                        max_creep = max(max_creep, float(creep[live].max()))
                 over = (y.max(axis=1) > bound) & alive[None, :]
                 for lane in np.nonzero(over.any(axis=0))[0]:
                     step = int(np.argmax(over[:, lane]))
@@ -715,13 +738,14 @@ def run_ensemble(
                 # there on, inputs, outputs and states together (docs/file-format.md).
                 args = (range(r0, r1), j, m, y_out if want_hist else None, rows, s, n_a, n_r,
                         st if want_states_consumer else None, stop_step)
+                inputs = (plan.input_names, plan.input_offsets) if plan.vehicle_model is not None else None
                 # A consumer may ask for another fill (``stopped_fill``: the Welch sums take zeros).
                 chunks = {}
                 for c in engine_consumers:
                     fill = float(getattr(c, "stopped_fill", math.nan))
                     key = "nan" if math.isnan(fill) else fill
                     if key not in chunks:
-                        chunks[key] = _stopped_chunk(*args, fill=fill)
+                        chunks[key] = _stopped_chunk(*args, fill=fill, inputs=inputs)
                     c.accept(chunks[key])
             elif engine_consumers:
                 # the kernels' buffers, handed over as they are: each consumer takes the layout it needs

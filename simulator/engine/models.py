@@ -205,14 +205,22 @@ def _generated_operands(method: str, ss, Phi, G, ops: dict) -> str:
 
 def build_model(plan) -> Model:
     """The :class:`Model` of a :class:`~simulator.engine.plan.RunPlan`: linear unless its contact is not;
-    any vehicle but the paper's bogie runs :class:`VehicleLinearModel`."""
-    if getattr(plan, "vehicle_model", None) is not None:
-        return VehicleLinearModel.from_plan(plan)
+    any vehicle but the paper's bogie runs :class:`VehicleLinearModel` or, with a nonlinear contact,
+    :class:`~simulator.engine.nonlinear.VehicleNonlinearModel`."""
     contact = getattr(plan, "contact", None)
     if contact is not None and not contact.is_linear:
-        from simulator.engine.nonlinear import NonlinearModel
+        from simulator.engine.nonlinear import NonlinearModel, VehicleNonlinearModel, contact_vehicle
 
-        return NonlinearModel(plan.params, plan.speed, contact, plan.dt, plan.outputs)
+        model = contact_vehicle(plan.params, contact)
+        if model is None:
+            return NonlinearModel(plan.params, plan.speed, contact, plan.dt, plan.outputs)
+        # (the paper's bogie as data: its outputs by name; either way the inputs at the plan's row offsets)
+        outs = tuple(plan.outputs) if plan.vehicle_model is not None else \
+            tuple(model.resolve_outputs([o.name for o in plan.outputs]))
+        rows = tuple(plan.input_offsets)
+        return VehicleNonlinearModel(model, plan.speed, contact, plan.dt, outs, rows)
+    if getattr(plan, "vehicle_model", None) is not None:
+        return VehicleLinearModel.from_plan(plan)
     from simulator.engine.integrators import discretise
 
     return LinearModel(discretise(plan.state_space, plan.dt, plan.method))

@@ -1,4 +1,10 @@
-"""The bogie with a nonlinear wheel-rail contact: the second implementation of the model seam.
+"""A nonlinear wheel-rail contact: the second implementation of the model seam.
+
+:class:`NonlinearModel` runs the paper's bogie on its generated kernels;
+:class:`VehicleNonlinearModel` any vehicle of :mod:`simulator.model.vehicle`, the same
+contact on every wheelset, on the dense kernel of :mod:`simulator.engine._generic_kernels`
+(on the paper's bogie described as a vehicle, the two agree to 1e-13 relative:
+``tests/test_vehicle_nonlinear.py``).
 
 Only the contact changes (:mod:`simulator.model.contact`): the suspension stays
 linear, q'' = -M^-1 (K_s q + C_s q') + M^-1 F_contact(q, q', eta). The numba
@@ -14,6 +20,7 @@ includes the flange force.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 
 import numpy as np
@@ -73,6 +80,11 @@ class NonlinearModel:
     def description(self) -> str:
         return f"nonlinear contact ({self.contact.description}), rk4"
 
+    @functools.cached_property
+    def _ops(self) -> dict:
+        """:meth:`operands`, built on the first advance."""
+        return self.operands()
+
     def operands(self) -> dict:
         """Kernel operands: ka, ca (6, 6), cp (12,), r (n_y padded to 3, 22)."""
         from simulator.engine.methods import _padded
@@ -94,10 +106,7 @@ class NonlinearModel:
         from simulator.engine import _kernels
         from simulator.engine.integrators import run_lanes
 
-        m = self.__dict__.get("_ops")
-        if m is None:
-            m = self.operands()
-            object.__setattr__(self, "_ops", m)
+        m = self._ops
         kernel = getattr(_kernels, "nl_rk4_chunk_" + _KERNEL[self.contact.creep_law])
 
         def call(x_k, eta_k, n_a, n_steps, out_k, st_k, sq_k, vm_k, want_out, want_states, want_vmax):
@@ -120,20 +129,37 @@ def _check_suspension_pattern(ka: np.ndarray, ca: np.ndarray) -> None:
 
 
 def flange_stability_limit(p, V: float, contact) -> float:
-    """RK4's stability limit [s] of the linear model stiffened by the flange spring on both wheelsets.
+    """RK4's stability limit [s] of the linear model stiffened by the flange spring on every wheelset
+    (with profiles: by the contact table's stiffest lateral restoring force, Q times the largest
+    slope of tan delta_L - tan delta_R).
 
     The flange adds k_f to each wheelset's lateral stiffness while in contact;
     the step must stay stable there too (``math.inf`` without a flange).
     """
+    if contact.profiles:  # the stiffest restoring force of the contact table: Q d(tan dL - tan dR)/dd
+        from simulator.model.vehicle import as_model
+
+        model = as_model(p)
+        Q = p.Q if model is None else max(w.Q for w in model.vehicle.wheelsets)
+        contact = dataclasses.replace(contact, profiles=False, flange_contact=True,
+                                      flange_stiffness_n_m=Q * contact.table().max_gravitational_stiffness)
     if not contact.flange_contact or contact.flange_stiffness_n_m == 0.0:
         return math.inf
     from simulator.engine.methods import rk4_stability_limit
     from simulator.model.matrices import state_space
+    from simulator.model.vehicle import as_model
 
-    ss = state_space(p, V)
-    A = ss.A.copy()
-    A[6 + 2, 2] -= contact.flange_stiffness_n_m / p.m_0
-    A[6 + 4, 4] -= contact.flange_stiffness_n_m / p.m_0
+    model = as_model(p)
+    k_f = contact.flange_stiffness_n_m
+    if model is None:
+        A = state_space(p, V).A.copy()
+        A[6 + 2, 2] -= k_f / p.m_0
+        A[6 + 4, 4] -= k_f / p.m_0
+        return rk4_stability_limit(A)
+    A, _ = model.first_order(V)
+    n, M = model.n_q, np.diag(model.assembly.M)
+    for iy, _ in model.wheelset_coordinates:  # every wheelset in flange contact at once
+        A[n + iy, iy] -= k_f / M[iy]
     return rk4_stability_limit(A)
 
 
@@ -146,3 +172,125 @@ def check_method(method, contact) -> None:
         ok = [n for n, x in METHODS.items() if x.nonlinear]
         raise InputError(f"method {m.name!r} is defined for the linear model only; a nonlinear contact "
                          f"({contact.description}) needs method {' or '.join(repr(n) for n in ok)}")
+
+
+@dataclasses.dataclass(frozen=True)
+class VehicleNonlinearModel:
+    """Any vehicle (:mod:`simulator.model.vehicle`) with the contact ``contact`` on every wheelset, RK4
+    with step ``dt``: the suspension's first-order matrix plus each wheelset's creep and flange forces
+    (:func:`simulator.engine._generic_kernels.nonlinear_rk4_chunk`, dense, any size). Outputs are rows
+    over z = [x, u, x', Sigma Y per wheelset] at the start of every step, as :class:`NonlinearModel`'s.
+
+    Attributes
+    ----------
+    model : VehicleModel
+    speed : float
+        [m/s]
+    contact : Contact
+    dt : float
+        [s]
+    outputs : tuple of Output
+    input_rows : tuple of int
+        Each input's row offset on the track grid.
+    """
+
+    model: object
+    speed: float
+    contact: object
+    dt: float
+    outputs: tuple
+    input_rows: tuple
+    samples_per_step: int = 2
+
+    @property
+    def description(self) -> str:
+        return f"nonlinear contact ({self.contact.description}) on every wheelset, rk4"
+
+    @functools.cached_property
+    def _ops(self) -> dict:
+        """:meth:`operands`, built on the first advance."""
+        return self.operands()
+
+    def operands(self) -> dict:
+        """Kernel operands: ``a`` (n, n), ``cw`` (K, 8), ``r`` (n_y, 2 n + 2 K), ``offs``, ``wy``, ``wpsi``."""
+        from simulator.engine import _generic_kernels as g
+
+        model, c = self.model, self.contact
+        M = np.diag(model.assembly.M)
+        rows = model.wheelset_coordinates
+        cw = np.zeros((len(rows), 10))
+        for k, (w, (iy, ip)) in enumerate(zip(model.vehicle.wheelsets, rows)):
+            cw[k, g.CW_F], cw[k, g.CW_E], cw[k, g.CW_GER] = w.kappa * w.Q, w.e, w.gamma_e / w.r
+            cw[k, g.CW_U] = w.kappa / c.friction_coefficient
+            cw[k, g.CW_DELTA] = c.flange_clearance_m
+            cw[k, g.CW_KF] = c.flange_stiffness_n_m if c.flange_contact else 0.0
+            cw[k, g.CW_INV_M], cw[k, g.CW_INV_I] = 1.0 / M[iy], 1.0 / M[ip]
+            cw[k, g.CW_Q], cw[k, g.CW_INV_R] = w.Q, 1.0 / w.r
+        if c.profiles:  # the contact geometry's table replaces the cone and the dead-band flange
+            t = c.table()
+            cw[:, g.CW_KF] = 0.0
+            tab = {"tab": np.ascontiguousarray(t.values), "tab_d0": t.d0, "tab_inv_h": 1.0 / t.step}
+        else:
+            tab = {"tab": np.zeros((0, 5)), "tab_d0": 0.0, "tab_inv_h": 0.0}
+        return {"a": np.ascontiguousarray(model.suspension_first_order()), "cw": cw, **tab,
+                "r": np.ascontiguousarray(vehicle_output_rows(model, self.speed, self.outputs)),
+                "offs": np.array(self.input_rows, dtype=np.int64),
+                "wy": np.array([iy for iy, _ in rows], dtype=np.int64),
+                "wpsi": np.array([ip for _, ip in rows], dtype=np.int64)}
+
+    def advance(self, eta, n_a, x, n_steps, *, out=None, states=None, sumsq=None, vmax=None, threads=None):
+        from simulator.engine import _generic_kernels
+        from simulator.engine.integrators import run_lanes
+        from simulator.model.contact import CREEP_LAWS
+
+        m = self._ops
+        c = self.contact
+        law = CREEP_LAWS[c.creep_law]
+
+        def call(x_k, eta_k, n_a, n_steps, out_k, st_k, sq_k, vm_k, want_out, want_states, want_vmax):
+            _generic_kernels.nonlinear_rk4_chunk(x_k, eta_k, m["offs"], n_steps, m["a"], m["wy"], m["wpsi"],
+                                                 self.model.n_q, m["cw"], law, c.polach_k_a, c.polach_k_s, m["r"],
+                                                 self.dt, out_k, st_k, sq_k, vm_k, want_out, want_states, want_vmax,
+                                                 1.0 / self.speed, m["tab"], m["tab_d0"], m["tab_inv_h"])
+
+        return run_lanes(call, 2, len(self.outputs), "rk4", eta, n_a, x, n_steps, out=out, states=states,
+                         sumsq=sumsq, vmax=vmax, threads=threads, n_states=self.model.n_states)
+
+
+def contact_vehicle(params, contact):
+    """The :class:`~simulator.model.vehicle.VehicleModel` a nonlinear contact runs on the dense kernel of
+    any vehicle: a vehicle's own; the paper's bogie described as data (``y32-bogie``) where its contact
+    needs that kernel (the profiles' tables); None: the paper's bogie on its generated kernels."""
+    from simulator.model.vehicle import VehicleModel, as_model
+
+    model = as_model(params)
+    if model is None and contact.profiles:
+        from simulator.model.vehicles import y32_vehicle
+
+        model = VehicleModel(y32_vehicle(params))
+    return model
+
+
+def vehicle_output_rows(model, V: float, outputs) -> np.ndarray:
+    """Rows (n_y, 2 n + 2 K) of a vehicle's outputs over z = [x (n), u (K), x' (n), Sigma Y (K)].
+
+    The kinematic outputs keep their rows over x and u; an acceleration reads the actual q'' and
+    a guiding force the wheelset's contact force (creep and flange), so neither assumes linear creep.
+    """
+    from simulator.model.vehicle import output_rows as linear_rows, point_jacobian
+
+    A, B = model.first_order(V)
+    C, D = linear_rows(model, V, A, B, outputs)
+    N, K, n = model.n_states, len(model.inputs), model.n_q
+    points = {p.name: p for p in model.points}
+    wheelset = {w.name: k for k, w in enumerate(model.vehicle.wheelsets)}
+    rows = np.zeros((len(outputs), 2 * N + 2 * K))
+    for i, o in enumerate(outputs):
+        if o.name in points:
+            p = points[o.name]
+            rows[i, N + K + n:N + K + 2 * n] = point_jacobian(model.vehicle, p.body, p.point)[1]
+        elif o.kind == "contact_force":
+            rows[i, 2 * N + K + wheelset[o.location]] = 1.0
+        else:
+            rows[i, :N], rows[i, N:N + K] = C[i], D[i]
+    return rows

@@ -219,6 +219,18 @@ class RunPlan:
         return self.params.a if model is None else model.input_offsets_m
 
     @property
+    def wheelset_states(self) -> tuple[tuple[int, str], ...]:
+        """Per wheelset, the row of its lateral displacement in the state x and the input under it."""
+        return tuple((iy, name) for (iy, _), name in zip(self.wheelset_coordinates, self.input_names))
+
+    @property
+    def wheelset_coordinates(self) -> tuple[tuple[int, int], ...]:
+        """Per wheelset (in the order of the inputs), the rows of its lateral displacement and its yaw in
+        q (the paper's bogie: y_1, alpha_1 and y_2, alpha_2 of section 1)."""
+        model = self.vehicle_model
+        return ((2, 3), (4, 5)) if model is None else model.wheelset_coordinates
+
+    @property
     def n_states(self) -> int:
         """Length of the state x (12 for the paper's bogie)."""
         model = self.vehicle_model
@@ -291,17 +303,26 @@ class RunPlan:
         """The state space at the plan's speed with the plan's outputs (built once)."""
         from simulator.model.matrices import state_space
 
-        model = self.vehicle_model
+        from simulator.model.vehicle import as_model
+
+        p = self.linear_params
+        model = as_model(p)
         if model is not None:
             return model.state_space(self.speed, self.outputs)
-        return state_space(self.params, self.speed, self.outputs)
+        return state_space(p, self.speed, self.outputs)
 
     @functools.cached_property
     def eigenvalues(self) -> np.ndarray:
         """Eigenvalues of the state matrix [1/s] (computed once)."""
         from simulator.model.stability import eigenvalues
 
-        return eigenvalues(self.params, self.speed)
+        return eigenvalues(self.linear_params, self.speed)
+
+    @property
+    def linear_params(self):
+        """The linear model of the plan: ``params`` itself with a linear contact, else the contact's
+        linearisation in force (:meth:`simulator.model.contact.Contact.linearised`)."""
+        return self.contact.linearised(self.params)
 
     @functools.cached_property
     def welch_decimation(self) -> int:
@@ -425,31 +446,30 @@ def plan_run(
     outs = as_outputs(outputs) if vehicle is None else vehicle.resolve_outputs(outputs)
     contact = LINEAR if contact is None else contact
     notes: list[str] = []
-    if vehicle is not None and not contact.is_linear:
-        raise InputError(f"vehicle {vehicle.vehicle.name!r}: the nonlinear contact ({contact.description}) runs the "
-                         "paper's bogie (y32-bogie) only so far; the linear contact runs any vehicle")
     if allow_unstable and not contact.is_linear:
         raise InputError(f"--allow-unstable does not apply to a nonlinear contact ({contact.description}): it lets "
                          "the linear model grow past its critical speed, and saturation and the flange bound a "
                          "nonlinear run at any speed; run it without --allow-unstable")
-    if vehicle is not None and allow_unstable:
-        raise InputError(f"vehicle {vehicle.vehicle.name!r}: --allow-unstable (growth runs) runs the paper's bogie "
-                         "(y32-bogie) only so far")
     # the geometry of the inputs: the paper's half wheelbase, or a vehicle's wheelset positions
     geometry = params.a if vehicle is None else vehicle.input_offsets_m
     from simulator.engine.nonlinear import check_method, flange_stability_limit
 
     check_method(m.name, contact)
 
-    vc = critical_speed(params, v_max=250.0).speed
+    # the linear model: the contact's linearisation in force (kappa g'(0)); params itself where g'(0) = 1
+    lin = contact.linearised(params)
+    if lin is not params:
+        notes.append(contact.linearisation_note)
+    vc = critical_speed(lin, v_max=250.0).speed
     if vc != vc:  # no crossing below 900 km/h
-        vc = critical_speed(params, v_max=900 / 3.6).speed
+        vc = critical_speed(lin, v_max=900 / 3.6).speed
     if vc == vc and speed >= vc and not allow_unstable and contact.is_linear:
         raise InputError(
             f"speed {speed * 3.6:.6g} km/h is at or above the critical speed {vc * 3.6:.6g} km/h: the linear "
             "model has no stationary response (use --allow-unstable to simulate the growth)")
-    ss = state_space(params, speed) if vehicle is None else vehicle.state_space(speed)
-    lam = eigenvalues(params, speed)
+    lin_vehicle = as_model(lin)
+    ss = state_space(lin, speed) if lin_vehicle is None else lin_vehicle.state_space(speed)
+    lam = eigenvalues(lin, speed)
     sigma_min = float(np.min(-lam.real)) if np.all(lam.real < 0) else 0.0
     if sigma_min <= 0 and contact.is_linear and not allow_unstable:
         # unstable below any critical speed too (a free wheelset, a suspension without stiffness): say so
@@ -459,7 +479,7 @@ def plan_run(
     limit = m.stability_limit(ss.A)
 
     band = (float(band_hz[0]), float(band_hz[1]))
-    flange_limit = flange_stability_limit(params, speed, contact)
+    flange_limit = flange_stability_limit(lin, speed, contact)
     limit = min(limit, flange_limit)
     if dt is None:
         dt_max = integrators.default_dt(ss, geometry, speed, m.name, f_max=band[1])

@@ -28,12 +28,13 @@ def write_assessment(path, points: list[dict], criteria: Mapping[str, dict], met
     ----------
     points : list of dict
         Per speed: ``speed_m_s``, ``stable``, ``f0_hz``, ``band_hz``, and per
-        criterion key ``{"sliding_rms": (n_r, 2, n_w), "window_centre_m": (n_w,),
-        "outputs": [2 names]}`` (absent where the point was not assessed).
+        criterion key ``{"sliding_rms": (n_r, n_s, n_w), "window_centre_m": (n_w,),
+        "outputs": [n_s names]}`` (absent where the point was not assessed; the paper's bogie
+        has n_s = 2 signals, front and rear, a vehicle one per bogie side or wheelset).
     criteria : mapping criterion key -> dict
         ``unit``, ``long_name``, ``limit`` and the per-speed summaries
         ``max_sliding_rms``, ``p99_max_sliding_rms``, ``exceedance_fraction``
-        (n_p,), ``exceedance_ci95`` (n_p, 2), ``predicted_rms`` (n_p, 2) (NaN
+        (n_p,), ``exceedance_ci95`` (n_p, 2), ``predicted_rms`` (n_p, n_s) (NaN
         where not assessed or not linear).
     meta : mapping
         Root attributes (scenario text, model, window, step, ...).
@@ -64,8 +65,10 @@ def write_assessment(path, points: list[dict], criteria: Mapping[str, dict], met
                     ("exceedance_fraction", "1", "fraction of the realisations whose largest sliding r.m.s. exceeds "
                                                  "the limit"),
                     ("exceedance_ci95", "1", "95 % Wilson interval of exceedance_fraction (low, high)"),
-                    ("predicted_rms", c["unit"], "frequency-domain r.m.s. of the band-passed signals, front and "
-                                                 "rear (linear model; NaN otherwise)")):
+                    ("predicted_rms", c["unit"], "frequency-domain r.m.s. of the band-passed signals, "
+                                                 + ("front and rear" if np.shape(c["predicted_rms"])[-1] == 2 else
+                                                    "in the order of each point's signal")
+                                                 + " (linear model; NaN otherwise)")):
                 h5.attach(h5.new_dataset(g, name, unit, long_name, data=np.asarray(c[name], dtype=float)), speeds)
         for i, p in enumerate(points):
             g = f.create_group(f"point_{i:03d}")
@@ -80,7 +83,8 @@ def write_assessment(path, points: list[dict], criteria: Mapping[str, dict], met
                                                  "from the start of the assessed record",
                                                  data=np.asarray(rec["window_centre_m"], dtype=float)),
                                   "window_centre")
-                h5.string_dataset(c, "signal", list(rec["outputs"]), "the two signals (front, rear wheelset)")
+                h5.string_dataset(c, "signal", list(rec["outputs"]), "the two signals (front, rear wheelset)"
+                                  if len(rec["outputs"]) == 2 else "the signals (every bogie's or wheelset's)")
                 d = h5.new_dataset(c, "sliding_rms", criteria[key]["unit"],
                                    "sliding r.m.s. of the band-passed signal [realisation, signal, window]",
                                    data=np.asarray(rec["sliding_rms"], dtype=float))

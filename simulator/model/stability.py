@@ -65,10 +65,16 @@ class Modes:
     shapes: np.ndarray | None = None
     coordinates: tuple = COORDINATES
     mode_names: tuple | None = None
+    #: A vehicle's hunting mode (:func:`vehicle_hunting_mode`), None: the paper's bogie's rule below.
+    hunting: int | None = None
 
     @property
     def hunting_index(self) -> int:
-        """The slowest-decaying oscillatory mode (the one that crosses the axis at V_c), -1 if none."""
+        """The hunting mode, -1 if none: a vehicle's least damped oscillatory mode in which the wheelsets
+        move most; the paper's bogie's slowest-decaying oscillatory mode (the one that crosses the axis at
+        V_c)."""
+        if self.hunting is not None:
+            return self.hunting
         osc = [i for i, f in enumerate(self.frequency_hz) if f > 0]
         return min(osc, key=lambda i: -self.eigenvalues[i].real) if osc else -1
 
@@ -145,7 +151,9 @@ def modes(p: BogieParameters, V: float) -> Modes:
         return m
     # a mode of the strokes alone has no dominant coordinate (its shape is rounding noise)
     dominant = tuple("-" if internal[i] else d for i, d in enumerate(m.dominant))
-    return dataclasses.replace(m, mode_names=vehicle_mode_names(model, m, internal), dominant=dominant)
+    hunting = vehicle_hunting_mode(model, m, internal)
+    return dataclasses.replace(m, mode_names=vehicle_mode_names(model, m, internal, hunting), dominant=dominant,
+                               hunting=hunting)
 
 
 _MOTION = {"y": "lateral", "psi": "yaw", "phi": "roll"}
@@ -158,7 +166,23 @@ def _group_shares(kinds, shares) -> dict:
     return group
 
 
-def vehicle_mode_names(model, m: Modes, internal=None) -> tuple[str, ...]:
+def _body_kinds(model) -> list:
+    """The kind of body (carbody, frame, wheelset) of each coordinate of a vehicle."""
+    bodies = {b.name: b for b in model.vehicle.bodies}
+    return [bodies[c.rsplit(".", 1)[0]].kind for c in model.coordinates]
+
+
+def vehicle_hunting_mode(model, m: Modes, internal=None) -> int:
+    """Index of a vehicle's hunting mode: the least damped oscillatory mode in which the wheelsets move
+    most (-1: none); a carbody's low-frequency sway can be less damped at a speed without being it."""
+    kinds = _body_kinds(model)
+    internal = np.zeros(len(m.eigenvalues), dtype=bool) if internal is None else np.asarray(internal)
+    wheel = [i for i, f in enumerate(m.frequency_hz) if f > 0 and not internal[i]
+             and max((g := _group_shares(kinds, m.shares[i])), key=g.get) == "wheelset"]
+    return min(wheel, key=lambda i: -m.eigenvalues[i].real) if wheel else -1
+
+
+def vehicle_mode_names(model, m: Modes, internal=None, hunting: int | None = None) -> tuple[str, ...]:
     """Each mode of a vehicle named by its shape: the kind of body that moves most (carbody, frames,
     wheelsets), its motions (every coordinate kind above a quarter of that group's share), and for a
     group of several bodies whether its two largest move in phase (their dominant coordinate's phases
@@ -168,12 +192,10 @@ def vehicle_mode_names(model, m: Modes, internal=None) -> tuple[str, ...]:
     moves no coordinate (``internal``: a Maxwell element's strokes relaxing) is named so."""
     bodies = {b.name: b for b in model.vehicle.bodies}
     owner = [c.rsplit(".", 1) for c in model.coordinates]
-    kinds = [bodies[b].kind for b, _ in owner]
+    kinds = _body_kinds(model)
     plural = {k: sum(1 for b in bodies.values() if b.kind == k) > 1 for k in set(kinds)}
     internal = np.zeros(len(m.eigenvalues), dtype=bool) if internal is None else np.asarray(internal)
-    wheel = [i for i, f in enumerate(m.frequency_hz) if f > 0 and not internal[i]
-             and max((g := _group_shares(kinds, m.shares[i])), key=g.get) == "wheelset"]
-    hunting = min(wheel, key=lambda i: -m.eigenvalues[i].real) if wheel else -1
+    hunting = vehicle_hunting_mode(model, m, internal) if hunting is None else hunting
     names = []
     for i in range(len(m.eigenvalues)):
         sh, shape = m.shares[i], m.shapes[i]

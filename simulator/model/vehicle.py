@@ -580,6 +580,12 @@ class VehicleModel:
         """x_k [m] of each input (its wheelset's position along the vehicle)."""
         return np.array([w.x_m for w in self.vehicle.wheelsets])
 
+    @property
+    def wheelset_coordinates(self) -> tuple[tuple[int, int], ...]:
+        """Per wheelset (in the order of the inputs), the indices in q of its lateral and yaw coordinates."""
+        index = coordinate_index(self.vehicle)
+        return tuple((index[(w.body, "y")], index[(w.body, "psi")]) for w in self.vehicle.wheelsets)
+
     def input_phasor(self, w, V: float) -> np.ndarray:
         """U (n_f, n_w) = exp(i w x_k / V): each wheelset's input per unit alignment at the reference point."""
         phase = np.asarray(w, dtype=float)[..., None] * self.input_offsets_m / V
@@ -610,10 +616,18 @@ class VehicleModel:
     def first_order(self, V: float) -> tuple[np.ndarray, np.ndarray]:
         """(A, B) of x' = A x + B u at speed V [m/s]."""
         V = _check_speed(V)
+        return self._first_order(self.assembly.stiffness(), self.assembly.damping(V), self.assembly.E)
+
+    def suspension_first_order(self) -> np.ndarray:
+        """A of x' = A x with the suspension alone (no creep forces): what a nonlinear contact adds its
+        forces to (:mod:`simulator.engine.nonlinear`)."""
+        a = self.assembly
+        return self._first_order(a.K_s, a.C_s, np.zeros_like(a.E))[0]
+
+    def _first_order(self, K, C, E) -> tuple[np.ndarray, np.ndarray]:
         a = self.assembly
         n, n_s = a.n, len(a.internal_states)
         Minv = np.diag(1.0 / np.diag(a.M))
-        K, C = a.stiffness(), a.damping(V)
         N = 2 * n + n_s
         A = np.zeros((N, N))
         A[:n, n:2 * n] = np.eye(n)
@@ -623,8 +637,8 @@ class VehicleModel:
             A[n:2 * n, 2 * n:] = -Minv @ a.K_qs
             A[2 * n:, :n] = a.S_q
             A[2 * n:, 2 * n:] = a.S_s
-        B = np.zeros((N, a.E.shape[1]))
-        B[n:2 * n] = Minv @ a.E
+        B = np.zeros((N, E.shape[1]))
+        B[n:2 * n] = Minv @ E
         return A, B
 
     def state_space(self, V: float, outputs=None):

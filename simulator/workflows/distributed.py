@@ -414,15 +414,19 @@ def _checkpoints(detector, stop: int) -> dict:
     if detector is None:
         return {}
     state = detector.checkpoint()
-    return {detector.name: {**state, "hunted": state["hunted"][:stop], "onset_s": state["onset_s"][:stop],
-                            "count": stop}}
+    return {detector.name: {**state, "hunted": state["hunted"][:stop], "episodes": state["episodes"][:stop],
+                            "onset_s": state["onset_s"][:stop], "count": stop}}
 
 
 def _task_result(r, start: int, stop: int, detector=None) -> dict:
     hunting = None
     if detector is not None:  # this block's flags only: the client folds them in at ``start``
         state = detector.checkpoint()
-        hunting = {"hunted": state["hunted"][start:stop], "onset_s": state["onset_s"][start:stop]}
+        hunting = {"hunted": state["hunted"][start:stop], "episodes": state["episodes"][start:stop],
+                   "onset_s": state["onset_s"][start:stop]}
+        if detector.continuation is not None:  # its cost, added up by the client
+            hunting["continuation"] = {"realisations": detector.continuation.realisations,
+                                       "cost_s": detector.continuation.seconds}
     return {"mean_square": np.asarray(r.mean_square[start:stop]),
             "max_wheelset_displacement": r.max_wheelset_displacement, "max_creepage": r.max_creepage,
             "growth_stop_time": None if r.growth_stop_time is None else np.asarray(r.growth_stop_time[start:stop]),
