@@ -465,3 +465,130 @@ def plot_assessment(path, results) -> Path:
         ax2.legend(fontsize=6, loc="upper left")
     fig.tight_layout()
     return _save(fig, path)
+
+
+@styled
+def plot_contact_geometry(path, g, conicity) -> Path:
+    """A wheel-rail pair's contact geometry (:class:`simulator.model.contact_geometry.ContactGeometry`):
+    Delta r(y) with the cone's 2 gamma y for comparison, both contact angles, the wheelset's roll, and the
+    equivalent conicity against amplitude (``conicity``: the JSON's list of {amplitude_m, conicity})."""
+    y = g.lateral_shift * 1e3
+    fig, axes = plt.subplots(2, 2, figsize=(9.0, 6.4))
+    ax = axes[0, 0]
+    ax.plot(y, g.rolling_radius_difference * 1e3, "k-", lw=1.2, label=r"$\Delta r = r_R - r_L$")
+    ax.set_xlabel("lateral shift $y$ [mm]")
+    ax.set_ylabel(r"$\Delta r$ [mm]")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8, loc="upper left")
+    ax = axes[0, 1]
+    ax.plot(y, g.contact_angle["left"], "k-", lw=1.1, label="left wheel")
+    ax.plot(y, g.contact_angle["right"], "k--", lw=1.1, label="right wheel")
+    ax.axhline(0.5, color="0.5", lw=0.8, ls=":", label="flange contact, 0.5 rad")
+    ax.set_xlabel("lateral shift $y$ [mm]")
+    ax.set_ylabel(r"contact angle $\delta$ [rad]")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8, loc="upper center")
+    ax = axes[1, 0]
+    ax.plot(y, g.roll * 1e3, "k-", lw=1.1)
+    ax.set_xlabel("lateral shift $y$ [mm]")
+    ax.set_ylabel(r"wheelset roll $\varphi$ [mrad]")
+    ax.grid(True, alpha=0.3)
+    ax = axes[1, 1]
+    a = [c["amplitude_m"] * 1e3 for c in conicity]
+    ax.plot(a, [c["conicity"] for c in conicity], "ko-", ms=4, lw=1.1)
+    ax.set_xlabel("amplitude $A$ [mm]")
+    ax.set_ylabel(r"equivalent conicity $\gamma_e$ [-]")
+    ax.set_ylim(bottom=0)
+    ax.grid(True, alpha=0.3)
+    fig.suptitle(f"wheel {Path(g.wheel_source).name}, rail {Path(g.rail_source).name}; gauge "
+                 f"{g.setup.gauge_m * 1e3:g} mm, flange back {g.setup.flange_back_m * 1e3:g} mm", fontsize=9)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+@styled
+def plot_comfort(path, results) -> Path:
+    """Ride comfort against speed (``bogie comfort``): Sperling's Wz and the EN 12299 a_YP95 of every floor point,
+    predicted (lines) and simulated (markers with their 95 % intervals), with the comfort classes marked.
+
+    ``results``: a list of (label, the ``bogie comfort --json`` object); one series of curves each (e.g. with and
+    without yaw dampers). The classes are those of :mod:`simulator.analysis.comfort` (recalled, not confirmed):
+    Sperling's ride-quality scale on the Wz axis, the N_MV classes on a second axis N_MV,y = 6 a_YP95.
+    """
+    from simulator.analysis.comfort import NMV_CLASSES, SPERLING_CLASSES
+
+    wz_classes = [(v, f"{v:g} {text}") for v, text in SPERLING_CLASSES]
+    nmv_classes = [(None if not np.isfinite(b) else b, text) for b, text in NMV_CLASSES]
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10.0, 5.0))
+    styles = ("-", "--", ":", "-.")
+    greys = ("0.0", "0.35", "0.6")
+    n_series = len(results)
+    spread = offset_copy
+    keys = []
+    for _, d in results:
+        for p in d["points"]:
+            for k in p["floor"]:
+                if k not in keys:
+                    keys.append(k)
+    for j, (label, d) in enumerate(results):
+        pts = [p for p in d["points"] if p["stable"]]
+        v = np.array([p["speed_km_h"] for p in pts], dtype=float)
+        for i, key in enumerate(keys):
+            colour = greys[i % len(greys)]
+            mk = MARKERS[(j * len(keys) + i) % len(MARKERS)]
+            name = f"{label}: {key}" if n_series > 1 else key
+            for ax, field in ((ax1, "sperling_wz"), (ax2, "a_yp95_m_s2")):
+                c = [p["floor"].get(key, {}).get(field, {}) for p in pts]
+                pred = np.array([np.nan if x.get("predicted") is None else x["predicted"] for x in c], dtype=float)
+                sim = np.array([np.nan if x.get("simulated") is None else x["simulated"] for x in c], dtype=float)
+                ci = np.array([[np.nan if y is None else y for y in x.get("ci95", [None, None])] for x in c],
+                              dtype=float).reshape(-1, 2)
+                if np.isfinite(pred).any():
+                    ax.plot(v, pred, styles[j % len(styles)], color=colour, lw=1.0,
+                            label=f"{name}, predicted")
+                k, n_all = j * len(keys) + i, n_series * len(keys)  # markers side by side, centred on V
+                shift = spread(ax.transData, fig=fig, x=0.6 * MC_SPREAD_PT * (k - 0.5 * (n_all - 1)), units="points")
+                ax.errorbar(v, sim, yerr=np.vstack([sim - ci[:, 0], ci[:, 1] - sim]), fmt=mk, color=colour, ms=3.5,
+                            capsize=2, lw=0.8, mfc="white" if j else colour, transform=shift,
+                            label=f"{name}, simulated (95 % interval)")
+    # Sperling's classes on the Wz axis
+    lo, hi = ax1.get_ylim()
+    top = max(hi, 2.6)
+    bottom = min(lo, 1.0)
+    for value, text in wz_classes:
+        if bottom - 0.05 <= value <= top + 0.05:
+            ax1.axhline(value, color="0.5", lw=0.7, ls=(0, (4, 3)), zorder=0)
+            ax1.annotate(text, (1.0, value), xycoords=("axes fraction", "data"), xytext=(-3, 2),
+                         textcoords="offset points", ha="right", va="bottom", fontsize=7, color="0.3")
+    ax1.set_ylim(bottom - 0.05, top + 0.1)
+    ax1.set_ylabel("Sperling ride index $W_z$ (lateral)")
+    ax1.set_title("Sperling $W_z$; classes recalled, not confirmed", fontsize=9)
+    # N_MV classes: boundaries at N_MV,y = 6 a_YP95
+    lo, hi = ax2.get_ylim()
+    top = max(hi, 1.5 / 6.0 * 1.15)
+    ax2.set_ylim(0.0, top)
+    edges = [0.0] + [b for b, _ in nmv_classes if b is not None]
+    for k, (b, text) in enumerate(nmv_classes):
+        a0 = edges[k] / 6.0
+        a1 = (b if b is not None else 1e9) / 6.0
+        if a0 >= top:
+            break
+        ax2.axhspan(a0, min(a1, top), color=str(0.97 - 0.06 * (k % 2)), lw=0, zorder=0)
+        ax2.annotate(f"$N_{{MV,y}}$ {text}", (0.0, min(0.5 * (a0 + min(a1, top)), a0 + 0.9 * (top - a0))),
+                     xycoords=("axes fraction", "data"), xytext=(3, 0), textcoords="offset points", ha="left",
+                     va="center", fontsize=7, color="0.3")
+        if b is not None and b / 6.0 < top:
+            ax2.axhline(b / 6.0, color="0.5", lw=0.7, ls=(0, (4, 3)), zorder=0)
+    ax2.set_ylabel("$a_{YP95}$ (EN 12299, $W_d$) [m/s$^2$]")
+    ax2.set_title("EN 12299 $a_{YP95}$; $N_{MV,y}$ = 6 $a_{YP95}$ (lateral term only), classes recalled",
+                  fontsize=9)
+    right = ax2.secondary_yaxis("right", functions=(lambda a: 6.0 * a, lambda n: n / 6.0))
+    right.set_ylabel("$N_{MV,y}$ = 6 $a_{YP95}$")
+    for ax in (ax1, ax2):
+        ax.set_xlabel("speed $V$ [km/h]")
+        ax.grid(True, alpha=0.3)
+    handles, labels = ax1.get_legend_handles_labels()
+    rows = -(-len(handles) // 3)
+    fig.legend(handles, labels, fontsize=6, loc="lower center", ncol=3, frameon=False)
+    fig.tight_layout(rect=(0.0, 0.035 * rows + 0.01, 1.0, 1.0))
+    return _save(fig, path)
