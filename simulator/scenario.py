@@ -115,6 +115,22 @@ _CONTACT = {
     "contact.flange_clearance_m": Key(_num, 0.0075, _non_negative, "a number >= 0",
                                       "flange clearance delta [m]"),
     "contact.flange_stiffness_n_m": Key(_num, 15e6, _non_negative, "a number >= 0", "flange stiffness k_f [N/m]"),
+    "contact.profiles": Key(bool, False, None, "true or false",
+                            "drive the nonlinear contact by wheel and rail profiles' contact geometry "
+                            "(docs/contact-geometry.md) instead of a cone and a dead-band flange"),
+    "contact.wheel_profile": Key(str, "", None, "a path",
+                                 'wheel profile file, SIMPACK .prw or CSV ("": the shipped S1002)'),
+    "contact.rail_profile": Key(str, "", None, "a path",
+                                'rail profile file, SIMPACK .prr or CSV ("": the shipped UIC60, canted 1:40)'),
+    "contact.track_gauge_m": Key(_num, 1.435, _positive, "a number > 0",
+                                 "track gauge of the profiles' set-up [m], 14 mm below the rail top"),
+    "contact.flange_back_m": Key(_num, 1.360, _positive, "a number > 0",
+                                 "distance between the wheels' flange backs [m]"),
+    "contact.rail_inclination": Key(str, "0", None, 'a ratio "1:N" or "0"',
+                                    'cant applied to the rail profile as read ("0": as given)'),
+    "contact.conicity_amplitude_m": Key(_num, 0.0, lambda v: 0 <= v <= 0.012, "a number in [0, 0.012]",
+                                        "> 0: the linear model's gamma_e is the profiles' equivalent conicity at "
+                                        "this amplitude [m]; 0: the vehicle's gamma_e"),
 }
 SCHEMA.update(_CONTACT)
 _ASSESSMENT = {
@@ -225,10 +241,12 @@ class Scenario:
         """
         if self.vehicle_name != DEFAULT_VEHICLE:
             raise InputError(f"{self.source}: vehicle.model = {self.vehicle_name!r}: this command runs the paper's "
-                             f"bogie ({DEFAULT_VEHICLE}) only so far; modes, critical-speed, predict, parameters, "
-                             "vehicles, simulate, validate and export take any vehicle")
-        return BogieParameters.from_mapping(
+                             f"bogie ({DEFAULT_VEHICLE}) only (the paper's figures are of the paper's bogie); "
+                             "every other command takes any vehicle")
+        p = BogieParameters.from_mapping(
             {k.split(".", 1)[1]: v for k, v in self.values.items() if k in VEHICLE_KEYS[DEFAULT_VEHICLE]})
+        # contact.conicity_amplitude_m > 0: gamma_e from the profiles' equivalent conicity
+        return self.contact.with_conicity(p) if self.values.get("contact.conicity_amplitude_m") else p
 
     @property
     def vehicle_model(self):
@@ -238,8 +256,10 @@ class Scenario:
         if self.vehicle_name == DEFAULT_VEHICLE:
             return self.vehicle
         if self.vehicle_name == CUSTOM_VEHICLE:
-            return custom_vehicle(self.values, self.source)
-        return VEHICLES[self.vehicle_name].make(self.vehicle_parameters)
+            v = custom_vehicle(self.values, self.source)
+        else:
+            v = VEHICLES[self.vehicle_name].make(self.vehicle_parameters)
+        return self.contact.with_conicity(v) if self.values.get("contact.conicity_amplitude_m") else v
 
     @property
     def outputs(self) -> tuple:
@@ -264,7 +284,13 @@ class Scenario:
         """The wheel-rail contact (:class:`simulator.model.contact.Contact`) of ``[contact]``."""
         from simulator.model.contact import Contact
 
-        return Contact(**{k.split(".", 1)[1]: v for k, v in self.values.items() if k.startswith("contact.")})
+        from simulator.io.profiles import with_profiles
+
+        for key in ("contact.wheel_profile", "contact.rail_profile"):
+            if self.values.get(key) and (self.values["contact.profiles"] or self.values["contact.conicity_amplitude_m"]):
+                self._may_open(key)
+        return with_profiles(Contact(**{k.split(".", 1)[1]: v for k, v in self.values.items()
+                                        if k.startswith("contact.")}))
 
     @property
     def speed_m_s(self) -> float:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from simulator.cli import main
@@ -95,3 +96,159 @@ def test_the_bifurcation_threshold_is_used():
     assert not any(p.limit_cycle for p in big.branches["down"]) and big.as_dict()["threshold_m"] == 0.05
     with pytest.raises(Exception, match="threshold"):
         bifurcation(Y32, contact, speeds, threshold_m=0.0)
+
+
+# --------------------------------------------------------------------------- physics the suite let through
+
+@pytest.fixture(scope="module")
+def two_speed_assessment():
+    """A short linear assessment at two speeds (16 runs of 20 s): the window and band geometry."""
+    from simulator.analysis.assessment import assess
+    from simulator.scenario import load_scenario
+
+    s = load_scenario(None).with_overrides({"simulation.realisations": 16, "simulation.duration_s": 20.0})
+    return assess(s, [120 / 3.6, 200 / 3.6], "both")
+
+
+def test_the_assessment_band_is_f0_plus_minus_its_half_width(two_speed_assessment):
+    # docs/assessment.md: the band is f0 +- half_width (2 Hz). A Butterworth band-pass has |H|^2 = 1/2 at
+    # its edges, so the forward-backward filter passes a quarter of the power there (closed form, to
+    # the rounding of scipy's design, 1e-9). A band read as its full width (f0 +- 1 Hz) would put the
+    # edges 1 Hz in, where the gain is near 1: both checks fail.
+    # (The lower edge is held at MIN_LOW_EDGE_HZ, 0.5 Hz, where f0 - 2 Hz falls below it: at 120 km/h.)
+    from simulator.signals.bandpass import MIN_LOW_EDGE_HZ, BandPass
+
+    for p in two_speed_assessment.points:
+        half = p.settings.half_width_hz
+        assert half == 2.0
+        assert p.band_hz == pytest.approx((max(p.f0_hz - half, MIN_LOW_EDGE_HZ), p.f0_hz + half), abs=1e-12)
+        band = BandPass(*p.band_hz, fs=100.0 / 0.9, order=2)
+        assert band.power_gain(list(p.band_hz)) == pytest.approx([0.25, 0.25], abs=1e-9)
+
+
+def test_the_sliding_window_is_100_m_of_track_at_any_speed(two_speed_assessment):
+    # EN 14363 (as recalled): windows of 100 m in 10 m steps of track, whatever the speed: at 120 and
+    # 200 km/h the window is 100 m (to the record's sample, 0.01 s x V) and neighbouring windows' centres
+    # lie 10 m apart (to the same sample). A window of 100 samples would be 3.3 m at 120 km/h.
+    for p in two_speed_assessment.points:
+        sample_m = p.speed * 0.01 * 1.0001
+        assert abs(p.window_m_actual - 100.0) <= sample_m and abs(p.step_m_actual - 10.0) <= sample_m
+        for c in p.criteria.values():
+            assert np.allclose(np.diff(c.window_centre_m), p.step_m_actual, rtol=0, atol=1e-9)
+            assert c.window_centre_m[0] >= 50.0 - sample_m   # the first window's centre half a window in
+    speeds = [p.speed for p in two_speed_assessment.points]
+    assert speeds[1] > 1.6 * speeds[0]   # two speeds far apart
+
+
+def test_the_bifurcation_amplitude_is_the_largest_displacement_not_its_range():
+    # The amplitude is max |y_1 - eta_1| over the settled window: an independent run of the same
+    # model at 250 km/h on ideal track, 40 s from both wheelsets 10 mm out, its last 5 s: the cycle's
+    # largest displacement; peak to peak would be twice that. Within the bifurcation's settling
+    # tolerance (1 % + 20 um between windows).
+    from simulator.analysis.bifurcation import bifurcation
+    from simulator.engine import integrators
+    from simulator.engine.nonlinear import NonlinearModel, flange_stability_limit
+    from simulator.model.contact import Contact
+    from simulator.model.matrices import state_space
+    from simulator.model.outputs import resolve_outputs
+    from simulator.model.parameters import Y32
+
+    c = Contact(creep_law="vermeulen-johnson", flange_contact=True)
+    V = 250 / 3.6
+    b = bifurcation(Y32, c, [240 / 3.6, V], resolution_km_h=5.0)
+    top = b.branches["down"][0]
+    assert top.speed == V and top.limit_cycle
+    dt = min(integrators.default_dt(state_space(Y32, V), Y32.a, V, "rk4"), 0.5 * flange_stability_limit(Y32, V, c))
+    model = NonlinearModel(Y32, V, c, dt, resolve_outputs("wheelset_track_displacement_front"))
+    n = int(round(40.0 / dt))
+    x = np.zeros((12, 1))
+    x[[2, 4], 0] = 0.01
+    res = model.advance(np.zeros((2 * n + 2, 1)), 1, x, n, out=True)
+    d = res.out[-int(round(5.0 / dt)):, 0, 0]
+    amplitude = float(np.max(np.abs(d)))
+    assert 5e-3 < amplitude < 1.2e-2 and np.ptp(d) > 1.8 * amplitude   # a symmetric cycle
+    assert abs(top.amplitude_m - amplitude) <= 0.01 * amplitude + 2e-5
+
+
+# --------------------------------------------------------------------------- links
+
+@pytest.mark.parametrize("where", ["partial", "partial-dangling", "final"])
+def test_an_output_is_never_written_through_a_link(where, tmp_path, capsys):
+    # Issue 28: `ln -s VICTIM r.h5.partial; bogie simulate --out r.h5 --force` overwrote VICTIM, and a
+    # dangling link created its target. Refused in one line, exit 2; the victim untouched, no target made.
+    victim = tmp_path / "victim.txt"
+    victim.write_text("precious")
+    out = tmp_path / "r.h5"
+    link = tmp_path / ("r.h5.partial" if where.startswith("partial") else "r.h5")
+    target = tmp_path / "nowhere.txt" if where == "partial-dangling" else victim
+    link.symlink_to(target)
+    code = main(["simulate", "smoke", "--out", str(out), "--force", "--quiet"])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and "symbolic link" in err and len(err.splitlines()) == 1, err
+    assert victim.read_text() == "precious" and not (tmp_path / "nowhere.txt").exists()
+    assert link.is_symlink()
+
+
+def test_the_warm_up_polls_for_signals():
+    # Issue 28: the warm-up loop never polled, so a SIGINT waited for the whole warm-up (294 s in the
+    # report). A run whose warm-up is 8 chunks long stops at the first poll after one chunk of it,
+    # before any step is recorded (no consumer sees a chunk).
+    from simulator.engine.ensemble import CHUNK_STEPS, run_ensemble
+    from simulator.engine.plan import plan_from_scenario
+    from simulator.scenario import apply_overrides, load_scenario
+
+    s = apply_overrides(load_scenario("smoke"), ["simulation.realisations=2", "simulation.dt_s=0.001"])
+    plan = plan_from_scenario(s, warm_up=8 * CHUNK_STEPS * 0.001)
+    assert plan.n_warm >= 8 * CHUNK_STEPS - 1
+    polls, seen = [], []
+
+    class Sink:
+        wants_histories = wants_states = False
+        name = "sink"
+
+        def start(self, plan):
+            pass
+
+        def accept(self, chunk):
+            seen.append(chunk.step0)
+
+        def end_block(self, block):
+            pass
+
+        def finish(self):
+            pass
+
+    def interrupted():
+        polls.append(1)
+        return True
+
+    with pytest.raises(KeyboardInterrupt):
+        run_ensemble(plan, [Sink()], interrupted=interrupted)
+    assert len(polls) == 1 and seen == []
+
+
+def test_every_command_takes_quiet():
+    # Issue 28: "--quiet on every command" (parameters and scenarios had none: an unknown option)
+    from simulator.cli import COMMANDS, build_parser
+
+    parser = build_parser()
+    for name in COMMANDS:
+        sub = parser._subparsers._group_actions[0].choices[name]
+        assert any("--quiet" in a.option_strings for a in sub._actions), name
+
+
+@pytest.mark.parametrize("desc, unit", [("realisations", "real"), ("points", "point"), ("speeds", "speed"),
+                                        ("Monte-Carlo points", "point")])
+def test_progress_bars_count_what_they_say(desc, unit, monkeypatch):
+    # Issue 28: the sweep's bar counted points but showed "real/s"
+    import argparse
+    import sys
+
+    from simulator.cli.common import progress_bar
+
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True)
+    bar = progress_bar(argparse.Namespace(quiet=False, json=False), 3, desc)
+    try:
+        assert bar.unit == unit
+    finally:
+        bar.close()

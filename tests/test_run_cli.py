@@ -135,6 +135,8 @@ def test_interrupted_run_leaves_partial_and_resume_completes(tmp_path):
         assert not r.complete
         done = r.completed_realisations
         assert 0 < done < 1280 and (done - 64) % 128 == 0  # blocks: 64 (validity checks), then 128
+    # it says how many are safe, and how to go on (issue 28)
+    assert f"{done} of 1280 realisations are stored in" in err and "--resume continues" in err
     with pytest.raises(Exception, match="--resume"):
         open_run(partial)
     subprocess.run(_simulate_cmd(out, "--resume"), cwd=root, check=True)

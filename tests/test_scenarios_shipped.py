@@ -16,7 +16,7 @@ from simulator.scenario import default_scenario_text, load_scenario
 SHIPPED = sorted(p.name for p in SCENARIOS.glob("*.toml"))
 SWEEPS = [n for n in SHIPPED if load_scenario(SCENARIOS / n).sweep]
 SINGLE = [n for n in SHIPPED if n not in SWEEPS and load_scenario(SCENARIOS / n).vehicle_name == "y32-bogie"]
-#: Scenarios of other vehicles: the frequency domain takes them; the time domain runs the paper's bogie only.
+#: Scenarios of other vehicles: every command but the paper's figures takes them.
 OTHER_VEHICLES = [n for n in SHIPPED if n not in SWEEPS and n not in SINGLE]
 SHORT = ["--set", "simulation.duration_s=2.0", "--set", "simulation.warm_up_s=0.5", "--set", "simulation.dt_s=0.002"]
 
@@ -73,7 +73,7 @@ def test_single_scenarios_simulate_and_predict(name, capsys):
 
 
 @pytest.mark.parametrize("name", OTHER_VEHICLES)
-def test_other_vehicle_scenarios_predict_simulate_and_refuse_the_rest(name, capsys):
+def test_other_vehicle_scenarios_predict_simulate_and_refuse_the_papers_figures(name, capsys):
     path = str(SCENARIOS / name)
     assert main(["predict", path, "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
@@ -83,8 +83,8 @@ def test_other_vehicle_scenarios_predict_simulate_and_refuse_the_rest(name, caps
     d = json.loads(capsys.readouterr().out)
     assert code == 0 and d["vehicle"] == load_scenario(path).vehicle_name
     assert all(r["simulated"] > 0 and r["predicted"] > 0 for r in d["rms_acceleration_m_s2"].values())
-    # the commands that run the paper's bogie only: refused in one line, exit 2, before anything is written
-    assert main(["assess", path, "--speeds", "100:110:10", "--quiet"]) == 2
+    # the paper's figures are the paper's bogie's: refused in one line, exit 2, before anything is written
+    assert main(["figures", path, "--quiet"]) == 2
     err = capsys.readouterr().err
     assert "runs the paper's bogie (y32-bogie) only" in err and len(err.strip().splitlines()) == 1
 

@@ -33,6 +33,8 @@ COMMANDS = {
     "sweep": "sweep",
     "bifurcation": "bifurcation",
     "assess": "assess",
+    "comfort": "comfort",
+    "contact-geometry": "contact_geometry",
     "figures": "figures",
     "scenarios": "scenarios",
 }
@@ -67,6 +69,8 @@ EXAMPLES = {
     "sweep": "bogie sweep scenarios/y32-kx-sweep-200kmh.toml --monte-carlo --realisations 32 --out kx.h5",
     "bifurcation": "bogie bifurcation --nonlinear --speeds 150:300:10 --out bif.h5",
     "assess": "bogie assess --speeds 100:250:10 --method both --level high --out assess.h5",
+    "comfort": "bogie comfort coach-y32-200kmh --speeds 160:250:45 --duration 300 --json --plot comfort.png",
+    "contact-geometry": "bogie contact-geometry --json --plot cg.png   (or: --wheel my.prw --rail my.csv --gauge-mm 1437)",
     "figures": "bogie figures --out figures/ --format pdf --monte-carlo",
     "scenarios": "bogie scenarios; bogie simulate smoke; bogie scenarios measured-track-example --out mine/",
 }
@@ -152,9 +156,10 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     except SystemExit as exc:  # --help, --version
         return int(exc.code or 0)
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:
         status = interrupts.exit_status()
-        _print_error("interrupted" if status == 130 else "terminated (SIGTERM)", prefix="bogie: ")
+        detail = f"; {exc.args[0]}" if exc.args and isinstance(exc.args[0], str) else ""
+        _print_error(("interrupted" if status == 130 else "terminated (SIGTERM)") + detail, prefix="bogie: ")
         return status
     finally:
         sys.unraisablehook = old_hook

@@ -77,7 +77,7 @@ def run(args) -> int:
     import numpy as np
     from pathlib import Path
 
-    from simulator.analysis.assessment import CRITERIA, assess
+    from simulator.analysis.assessment import CRITERIA, assess, criterion_outputs
     from simulator.cli.common import progress_bar, stop_on_signals
     from simulator.errors import InputError
     from simulator.io.files import check_output_path
@@ -113,8 +113,9 @@ def run(args) -> int:
         from simulator.plotting import plot_assessment
 
         keys = {CRITERIA[m][0]: CRITERIA[m] for m in result.methods}
+        n_signals = {CRITERIA[m][0]: len(criterion_outputs(s.vehicle_model, m)) for m in result.methods}
         points, summaries = [], {}
-        for key, (_, outs, unit, limit_key) in keys.items():
+        for key, (_, _, unit, limit_key) in keys.items():
             summaries[key] = {"unit": unit, "limit": result.points[0].limits[limit_key],
                               **{k: [] for k in ("max_sliding_rms", "p99_max_sliding_rms", "exceedance_fraction",
                                                  "exceedance_ci95", "predicted_rms")}}
@@ -128,7 +129,7 @@ def run(args) -> int:
                 for k in ("max_sliding_rms", "p99_max_sliding_rms", "exceedance_fraction"):
                     sm[k].append(np.nan if c is None else c[k])
                 sm["exceedance_ci95"].append([np.nan, np.nan] if c is None else c["exceedance_ci95"])
-                sm["predicted_rms"].append([np.nan, np.nan] if c is None or c["predicted_rms"] is None
+                sm["predicted_rms"].append([np.nan] * n_signals[key] if c is None or c["predicted_rms"] is None
                                            else list(c["predicted_rms"].values()))
             points.append(rec)
         st = result.points[0].settings

@@ -29,8 +29,12 @@ def table(d: dict) -> str:
     def kmh(v):
         return "none" if v is None else f"{v:.2f} km/h"
 
-    lines = [f"bifurcation diagram on ideal track ({', '.join(f'{k} = {v}' for k, v in d['contact'].items() if k in ('creep_law', 'flange_contact'))})",
-             f"  linear critical speed     {kmh(d['linear_critical_speed_km_h'])}",
+    keys = ("creep_law", "profiles") if d["contact"].get("profiles") else ("creep_law", "flange_contact")
+    lines = [f"bifurcation diagram on ideal track ({', '.join(f'{k} = {v}' for k, v in d['contact'].items() if k in keys)})",
+             f"  linear critical speed     {kmh(d['linear_critical_speed_km_h'])}"
+             + (" (the vehicle's gamma_e)" if d.get("linear_at_conicity") else ""),
+             *[f"  linear critical speed     {kmh(c['critical_speed_km_h'])} at the profiles' equivalent conicity "
+               f"{c['conicity']:.4f} ({c['amplitude_m'] * 1e3:g} mm)" for c in d.get("linear_at_conicity") or []],
              f"  nonlinear critical speed  {kmh(d['nonlinear_critical_speed_km_h'])}"
              + (f" (lowest speed with a limit cycle on the way down; resolution {d['resolution_km_h']:.2g} km/h)"
                 if d["nonlinear_critical_speed_km_h"] is not None else "")]
@@ -74,7 +78,7 @@ def run(args) -> int:
             bar.refresh()
 
     try:
-        result = bifurcation(s.vehicle, s.contact, [v / 3.6 for v in speeds], resolution_km_h=args.resolution,
+        result = bifurcation(s.vehicle_model, s.contact, [v / 3.6 for v in speeds], resolution_km_h=args.resolution,
                              progress=progress)
     finally:
         if bar is not None:

@@ -141,7 +141,9 @@ def progress_bar(args, total: int, desc: str):
         return None
     from tqdm import tqdm
 
-    return tqdm(total=total, desc=desc, unit="real", file=sys.stderr, leave=False)
+    # the unit of what is counted: realisations "real", else the last word singular ("points" -> "point/s")
+    unit = "real" if desc == "realisations" else desc.split()[-1].removesuffix("s")
+    return tqdm(total=total, desc=desc, unit=unit, file=sys.stderr, leave=False)
 
 
 def outputs_option(p) -> None:
@@ -201,8 +203,10 @@ def run_with_progress(args, plan, output=None, *, welch: bool = False, on_open=N
     from simulator.workflows.runs import run_planned
 
     bar = progress_bar(args, plan.realisations, "realisations")
+    stored = {"done": 0}  # realisations in the file: progress follows the writer's end of each block
 
     def on_progress(done):
+        stored["done"] = done
         if bar is not None:
             bar.n = done
             bar.refresh()
@@ -211,6 +215,15 @@ def run_with_progress(args, plan, output=None, *, welch: bool = False, on_open=N
         with stop_on_signals() as interrupted:
             return run_planned(plan, output, welch=welch, threads=getattr(args, "threads", None),
                                progress=on_progress, interrupted=interrupted, on_open=on_open)
+    except KeyboardInterrupt as exc:
+        if output is not None and getattr(output, "path", None) and not exc.args:
+            # what is safe, and how to go on (issue 28): main prints it on the one line it writes
+            from simulator.io.files import partial_path
+
+            raise KeyboardInterrupt(f"{stored['done']} of {plan.realisations} realisations are stored in "
+                                    f"{str(partial_path(output.path))!r}; the same command with --resume continues "
+                                    "the run") from None
+        raise
     finally:
         if bar is not None:
             bar.close()

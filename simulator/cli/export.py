@@ -20,7 +20,9 @@ def register(sub, name):
                    help="comma-separated channels (default: every stored one): the run's outputs "
                         "(frame_acceleration_rear, ...; centre, front, rear name the frame accelerations), "
                         "eta_front, eta_rear, and with --store all the states y_b, alpha_b, y_1, alpha_1, "
-                        "y_2, alpha_2 and their velocities y_b_dot, ...")
+                        "y_2, alpha_2 and their velocities y_b_dot, ...; another vehicle's run: its outputs, "
+                        "its inputs eta_<wheelset> and its states by name (carbody.phi, ...; bogie export "
+                        "RUN.h5 --json without --channels lists what is stored)")
     p.add_argument("--realisations", metavar="SEL",
                    help="realisation indices: a Python slice (0:10, ::2, -5:) or a comma list (0,3,7); "
                         "default all")

@@ -13,6 +13,7 @@ def register(sub, name):
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a parameter (k_x=10e6, SI units); repeatable")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
+    p.add_argument("--quiet", action="store_true", help="no progress output (there is none)")
     p.add_argument("--debug", action="store_true", help="show tracebacks")
     return p
 
@@ -46,6 +47,11 @@ def run(args) -> int:
         else:
             source = base.source
         rows[name] = {"value": value, "unit": unit, "description": doc, "source": source}
+    amplitude = s["contact.conicity_amplitude_m"]
+    if amplitude and "gamma_e" in rows:  # the linear model's conicity comes from the profiles
+        c = s.contact
+        rows["gamma_e"].update(value=c.equivalent_conicity(), source=f"profiles at {amplitude * 1e3:g} mm "
+                               "(contact.conicity_amplitude_m)")
     w = max(len(str(r["source"])) for r in rows.values())
     lines = [f"vehicle {s.vehicle_name} parameters ({s.source}; SI units; symbols of the paper, docs/model.md)",
              f"{'symbol':>8} {'value':>12} {'unit':>7}  {'source':<{w}}  meaning"]

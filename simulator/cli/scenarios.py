@@ -12,6 +12,7 @@ def register(sub, name):
     p.add_argument("--out", metavar="DIR", help="copy NAME.toml and the profile or PSD table it names into DIR")
     p.add_argument("--force", action="store_true", help="overwrite files already in DIR")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
+    p.add_argument("--quiet", action="store_true", help="no progress output (there is none)")
     p.add_argument("--debug", action="store_true", help="show tracebacks")
     return p
 

@@ -48,7 +48,9 @@ def table(result) -> str:
         *_quality_lines(p),
     ]
     if not p.linear:
-        lines.insert(1, f"model: the paper's bogie with a nonlinear contact ({p.contact.description})")
+        who = "the paper's bogie" if p.vehicle_model is None else f"vehicle {p.vehicle_model.vehicle.name}"
+        lines.insert(1, f"model: {who} with a nonlinear contact ({p.contact.description}"
+                        f"{' on every wheelset' if p.vehicle_model is not None else ''})")
     ref, ratio_head = ("predicted", "sim/pred") if p.linear else ("linear ref", "sim/lin")
     pred = (lambda r: r["predicted"]) if p.linear else (lambda r: r["linear_reference"] or float("nan"))
     acc_only = all(o.quantity == "frame_acceleration" for o in p.outputs)
@@ -81,7 +83,14 @@ def table(result) -> str:
             lines.append(f"hunting: {h['hunted']} of {h['realisations']} realisations ({100 * h['fraction']:.3g} %, "
                          f"95 % interval {100 * h['ci95'][0]:.3g}-{100 * h['ci95'][1]:.3g} %)"
                          + (f", median onset {h['median_onset_s']:.3g} s" if h["median_onset_s"] is not None else "")
-                         + f"; rule: {h['rule']}")
+                         + f"; {h['rule']}")
+            e = h.get("flange_contact_episodes")
+            if e:
+                lines.append(f"flange-contact episodes: {e['count']} of {h['realisations']} realisations "
+                             f"({100 * e['fraction']:.3g} %, 95 % interval {100 * e['ci95'][0]:.3g}-"
+                             f"{100 * e['ci95'][1]:.3g} %); rule: {e['rule']}"
+                             + (f"; the continuations took {h['continuation']['cost_s']:.3g} s"
+                                if h.get("continuation") else ""))
     if d.get("stop_time_s") is not None:
         stops = d["stop_time_s"]
         stopped = [(i, t) for i, t in enumerate(stops) if t is not None]

@@ -17,6 +17,9 @@ def register(sub, name):
     p.add_argument("--monte-carlo", action="store_true",
                    help="also run an ensemble (simulation.realisations) at every point the model can run: "
                         "below the linear critical speed, or anywhere with a nonlinear contact")
+    p.add_argument("--comfort", action="store_true",
+                   help="also the ride comfort of a vehicle's carbody floor at every point (bogie comfort: Wz and "
+                        "a_YP95 predicted and simulated, 5 s windows); printed and in the JSON, not in the sweep file")
     p.add_argument("--out", metavar="SWEEP.h5", help="write the sweep file (format bogie-hunting-sweep)")
     p.add_argument("--resume", action="store_true", help="with --out: complete an interrupted SWEEP.h5.partial")
     p.add_argument("--force", action="store_true", help="with --out: overwrite an existing file")
@@ -205,6 +208,12 @@ def run(args) -> int:
                          "holds the same realisations); set it with --realisations")
     if args.resume and not args.out:
         raise InputError("--resume needs --out SWEEP.h5")
+    if args.comfort:
+        from simulator.analysis.comfort import floor_points
+
+        floor_points(s.vehicle_model)  # a vehicle with a carbody floor, refused in one line before any run
+        if args.resume:
+            raise InputError("--comfort is not stored in the sweep file: it cannot be resumed (drop --resume)")
     if args.plot:
         if not args.monte_carlo or s.contact.is_linear or not any(a.key == "speed_km_h" for a in axes):
             raise InputError("--plot draws the probability of hunting: it needs --monte-carlo, a nonlinear contact "
@@ -254,6 +263,7 @@ def run(args) -> int:
                                threads=args.threads, mc_done=mc_done,
                                on_point=on_point if writer is not None else None,
                                interrupted=interrupted)
+            comfort_rows = _comfort(s, executor, args.threads) if args.comfort else None
         if writer is not None:
             writer.finish(result)
     except BaseException:
@@ -266,6 +276,9 @@ def run(args) -> int:
             bar.close()
     out = payload(result, args.monte_carlo, s)
     text = table(result, args.monte_carlo, s)
+    if comfort_rows is not None:
+        out["comfort"] = comfort_rows
+        text += "\n" + comfort_table(comfort_rows)
     if executor is not None:
         out["distributed"] = executor.report.as_dict()
         text += "\n" + executor.report.summary()
@@ -277,6 +290,42 @@ def run(args) -> int:
         text += f"\nwrote {args.plot}"
     emit(args, out, text)
     return 0
+
+
+def _comfort(scenario, executor, threads) -> list:
+    """Every point's comfort (:func:`simulator.analysis.comfort.comfort_task`), in process or by the executor."""
+    import dataclasses
+
+    from simulator.analysis.comfort import comfort_task
+    from simulator.analysis.sweep import parse_sweep, sweep_points
+
+    base = dataclasses.replace(scenario, sweep={}).to_toml()
+    calls = [(base, o) for o in sweep_points(parse_sweep(scenario.sweep, scenario))]
+    if executor is None:
+        return [comfort_task(*c, threads=threads) for c in calls]
+    return executor(comfort_task, calls)
+
+
+def comfort_table(rows: list) -> str:
+    """Wz and a_YP95 of every sweep point and floor point, predicted / simulated."""
+    lines = ["ride comfort (bogie comfort; Wz = 4.42 a_w^0.3 of the Sperling-weighted r.m.s., a_YP95 of the W_d-"
+             "weighted 5 s windows; predicted / simulated)",
+             f"{'point':>30} {'floor':>7} | {'Wz pred':>8} {'sim':>7} | {'aYP95 pred':>10} {'sim':>8} m/s^2"]
+
+    def num(x, fmt):
+        return "-" if x is None else format(x, fmt)
+
+    for r in rows:
+        where = ", ".join(f"{k}={v:g}" if isinstance(v, (int, float)) else f"{k}={v}"
+                          for k, v in r["overrides"].items())
+        if not r["stable"]:
+            lines.append(f"{where:>30} not run: {'; '.join(r['notes'])}")
+            continue
+        for loc, f in r["floor"].items():
+            wz, ap = f["sperling_wz"], f["a_yp95_m_s2"]
+            lines.append(f"{where:>30} {loc:>7} | {num(wz['predicted'], '8.3f')} {num(wz['simulated'], '7.3f')} | "
+                         f"{num(ap['predicted'], '10.4f')} {num(ap['simulated'], '8.4f')}")
+    return "\n".join(lines)
 
 
 def _hunting_plot(path, result, scenario) -> dict:
@@ -295,7 +344,7 @@ def _hunting_plot(path, result, scenario) -> dict:
     vc = result.critical_speed[sel][0] * 3.6
     top = max(float(speeds.max()), 1.1 * vc if np.isfinite(vc) else float(speeds.max()))
     grid = np.arange(max(20.0, 0.5 * float(speeds.min())), top + 5.0, 5.0)
-    b = bifurcation(s.vehicle, s.contact, grid / 3.6).as_dict()
+    b = bifurcation(s.vehicle_model, s.contact, grid / 3.6).as_dict()
     label = f"{s['track.psd']} ({s.psd_level}), {s['simulation.realisations']} x {s['simulation.duration_s']:g} s"
     plot_hunting_probability(path, speeds, frac, ci, b["linear_critical_speed_km_h"],
                              b["nonlinear_critical_speed_km_h"], label)

@@ -43,6 +43,9 @@ def check_output_path(path: str | Path, *, force: bool = False, what: str = "out
     before they compute.
     """
     path = Path(path)
+    if path.is_symlink():  # never write through a link (it could point anywhere): issue 28
+        raise InputError(f"{what} {str(path)!r} is a symbolic link; outputs are not written through links: "
+                         "remove the link or give another name")
     if path.is_dir():
         raise InputError(f"{what} {str(path)!r} is a directory; give a file name")
     parent = path.parent if str(path.parent) else Path(".")
@@ -121,6 +124,9 @@ class PartialFile:
         self.what = what
         self.resumed = False
         self._fd = None
+        if self.partial.is_symlink():  # a link (dangling or not) in the partial's place is never followed
+            raise InputError(f"{str(self.partial)!r} is a symbolic link; outputs are not written through links: "
+                             "remove it first")
         if self.partial.is_dir():
             raise InputError(f"{str(self.partial)!r} is a directory; remove it first")
         if resume:
@@ -138,7 +144,8 @@ class PartialFile:
     def _lock(self) -> None:
         """Open (without truncating) and lock PATH.partial; refuse when another process holds it."""
         try:
-            fd = os.open(self.partial, os.O_RDWR | os.O_CREAT, 0o644)
+            # O_NOFOLLOW: a link put in the partial's place after the checks above is not followed either
+            fd = os.open(self.partial, os.O_RDWR | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0), 0o644)
         except OSError as exc:
             raise InputError(f"cannot create {str(self.partial)!r}: {os.strerror(exc.errno)}") from None
         if fcntl is not None:

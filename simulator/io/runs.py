@@ -374,9 +374,16 @@ def write_hunting(st, state: dict, n_realisations: int) -> None:
         for k in ("threshold_m", "frequency_hz", "cycles"):
             g.attrs[k] = state[k]
     g = st["hunting"]
+    if "flange_contact_episode" not in g and "episodes" in state:
+        d = h5.new_dataset(g, "flange_contact_episode", "1", "whether the realisation had a flange-contact episode "
+                           "(the rule of docs/model.md, Hunting; 'hunted' is the self-sustained oscillation)",
+                           shape=(n_realisations,), dtype="bool", fill=False)
+        h5.attach(d, st["realisation"])
     n = int(state["count"])
     g["hunted"][:n] = np.asarray(state["hunted"], dtype=bool)
     g["onset_s"][:n] = np.asarray(state["onset_s"], dtype=float)
+    if "episodes" in state:
+        g["flange_contact_episode"][:n] = np.asarray(state["episodes"], dtype=bool)
     g.attrs["count"] = n
 
 
@@ -387,6 +394,7 @@ def read_hunting(st) -> dict | None:
     g = st["hunting"]
     n = int(h5.plain(g.attrs.get("count", 0)))
     return {"hunted": g["hunted"][:n], "onset_s": g["onset_s"][:n], "count": n,
+            **({"episodes": g["flange_contact_episode"][:n]} if "flange_contact_episode" in g else {}),
             **{k: h5.plain(g.attrs[k]) for k in ("threshold_m", "frequency_hz", "cycles")}}
 
 
@@ -483,7 +491,7 @@ class RunWriter:
             contact = getattr(plan, "contact", None)
             f.attrs["model"] = "linear" if contact is None or contact.is_linear else "nonlinear contact"
             if contact is not None:
-                for k, v in dataclasses.asdict(contact).items():
+                for k, v in contact.as_dict().items():
                     f.attrs[f"contact_{k}"] = v
             for k, v in _plan_attrs(plan, store, self.float32).items():
                 f.attrs[k] = v
