@@ -194,7 +194,8 @@ def bench_engine_alone(L: int = 256, n_steps: int = 4000, repeat: int = 7, n_lsi
 def bench_nonlinear(L: int = 256, n_steps: int = 4000, repeat: int = 7, laws=("vermeulen-johnson", "polach"),
                     reference: dict | None = None) -> list[dict]:
     """Nonlinear RK4 kernels (flange on; and the contact table of S1002 / UIC60 on the bogie described as
-    data) against the linear RK4 kernel on the same track, interleaved.
+    data, by its generated kernel and by the dense one) against the linear RK4 kernel on the same track,
+    interleaved.
 
     Statistics only and with the default outputs' histories, 1 and 2 threads.
     Returns rows with ``ratio`` = nonlinear / linear realisation-steps per second.
@@ -220,9 +221,14 @@ def bench_nonlinear(L: int = 256, n_steps: int = 4000, repeat: int = 7, laws=("v
     outs = tuple(vehicle.resolve_outputs([o.name for o in resolve_outputs(None)]))
     cases = [(law, NonlinearModel(Y32, V_KMH / 3.6, Contact(law, flange_contact=True), disc.dt, resolve_outputs(None)))
              for law in laws]
-    # the contact table of S1002 / UIC60 1:40 (issue 25): the dense kernel of the bogie described as data
-    cases.append(("profiles (vermeulen-johnson)", VehicleNonlinearModel(
-        vehicle, V_KMH / 3.6, with_profiles(Contact("vermeulen-johnson", profiles=True)), disc.dt, outs, (n_a, 0))))
+    # the contact table of S1002 / UIC60 1:40 (issue 25): the generated table kernel of the paper's bogie
+    # (what a run takes), and the dense kernel of any vehicle on the same table (what the coach takes)
+    for law in laws:
+        table = with_profiles(Contact(law, profiles=True))
+        cases.append((f"profiles ({law})", VehicleNonlinearModel(vehicle, V_KMH / 3.6, table, disc.dt, outs, (n_a, 0))))
+    cases.append(("profiles, dense (vermeulen-johnson)", VehicleNonlinearModel(
+        vehicle, V_KMH / 3.6, with_profiles(Contact("vermeulen-johnson", profiles=True)), disc.dt, outs, (n_a, 0),
+        generated_kernels=False)))
     for law, model in cases:
         model.advance(eta, n_a, np.zeros((12, L)), 10)  # compile / load
         for threads in sorted({1, min(2, max_threads)}):

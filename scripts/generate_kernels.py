@@ -874,7 +874,12 @@ innermost, so that it vectorises); the matrices stay runtime arguments. Layout a
 :mod:`simulator.engine._kernels`, with K inputs each read at its own row offset ``offs[j]``
 (rk4: rows 2k, 2k + 1, 2k + 2 plus the offset; exact: rows k, k + 1). The validity maxima take
 each wheelset's lateral, lateral-rate and yaw states (``wy``, ``wyd``, ``wpsi``).
+
+The nonlinear contact of the profiles' tables (issue 25) has RK4 kernels of its own per structure of
+:data:`TABLE_STRUCTURES` and creep law, ``vx_table_rk4_<law>_<tag>``, on the same layout.
 """
+
+import math
 
 import numpy as np
 from numba import njit, prange
@@ -1144,6 +1149,233 @@ def {name}({args}):
         _{name}_block(np.int64(blk), {args})''')
 
 
+#: The structures the table-driven nonlinear kernels are generated for (issue 25): tag -> (vehicle,
+#: parameter changes). Each gives n states, K wheelsets, the structural non-zeros of the suspension's
+#: first-order matrix and every wheelset's (lateral, yaw) coordinates; a vehicle that matches runs
+#: them (simulator.engine.nonlinear.VehicleNonlinearModel), any other the dense kernel.
+TABLE_STRUCTURES = {"y32_bogie": ("y32-bogie", {})}
+#: Creep laws of the table kernels (simulator.model.contact.CREEP_LAWS codes), as name suffixes.
+TABLE_LAWS = {"linear": 0, "vj": 1, "polach": 2}
+#: Columns of a table kernel's contact table: Delta r / 2, tan delta_L - tan delta_R, 1 / cos delta_L,
+#: 1 / cos delta_R at the node, then the same four's forward differences to the next node.
+TABLE_COLUMNS = 4
+
+#: The constants of the table kernels' saturation (as those of simulator/engine/_kernels.py).
+TABLE_CONSTANTS = '''THIRD = 1.0 / 3.0
+NINTH_THIRD = 1.0 / 27.0
+QUARTER_PI = 0.25 * math.pi
+T3P8 = 2.41421356237309504880
+TP8 = 0.41421356237309504880
+PIO2 = 1.57079632679489661923
+PIO4 = 7.85398163397448309616e-1
+ATAN_P0, ATAN_P1, ATAN_P2, ATAN_P3 = (-0.3333333333331273, -0.3876873084883148, -0.09782529993088593,
+                                      -0.0009281316626099974)
+ATAN_Q1, ATAN_Q2, ATAN_Q3 = (1.76306192536776, 0.9227416316518791, 0.1341646050109196)'''
+
+#: The table kernels' gather: the rows of every wheelset's d (clamped to the table; NaN reads row 0).
+TABLE_ROWS = '''
+
+@njit(**_JIT)
+def _table_rows(dd, tab, d0, inv_h, top, kmax, tb):
+    """tb[4 j + c, l] = column c of the table at dd[j, l], interpolated linearly between its nodes
+    (clamped at the ends; a NaN reads the first node, so that a diverged lane never reads outside).
+    One scalar loop: the index arithmetic beside the gathers ran 8 % faster than in a vector loop of
+    its own (an int64 conversion has no AVX2 vector form)."""
+    for j in range(dd.shape[0]):
+        for l in range(LANES):
+            t = (dd[j, l] - d0) * inv_h
+            t = t if t > 0.0 else 0.0
+            t = t if t < top else top
+            i = int(t)
+            i = i if i < kmax else kmax
+            f = t - i
+            tb[4 * j, l] = tab[i, 0] + f * tab[i, 4]
+            tb[4 * j + 1, l] = tab[i, 1] + f * tab[i, 5]
+            tb[4 * j + 2, l] = tab[i, 2] + f * tab[i, 6]
+            tb[4 * j + 3, l] = tab[i, 3] + f * tab[i, 7]'''
+
+
+def _table_structure(tag: str):
+    """(n, K, suspension pattern [(i, j)], wheelset coordinates ((iy, ip), ...), n_q, vehicle name)."""
+    import sys
+
+    sys.path.insert(0, str(ROOT))
+    from simulator.model.vehicle import VehicleModel
+    from simulator.model.vehicles import get_vehicle
+
+    name, changes = TABLE_STRUCTURES[tag]
+    model = VehicleModel(get_vehicle(name, **changes))
+    A = model.suspension_first_order()
+    pa = [tuple(map(int, p)) for p in zip(*A.nonzero())]
+    coords = tuple((int(iy), int(ip)) for iy, ip in model.wheelset_coordinates)
+    return A.shape[0], len(coords), pa, coords, int(model.n_q), name
+
+
+def _table_saturation_pair(w: _Code, law: str, j: int, indent: int) -> None:
+    """``chs{j}`` = h(u_L) + h(u_R), h = g(u)/u, from ``cUl{j}`` = u_L s_L, ``cUr{j}`` = u_R s_R and the
+    interpolated s = sec delta ``csl{j}``, ``csr{j}``: each h as a quotient N / D, the two over one
+    division (vector division and square root set the cost of these kernels)."""
+    if law == "linear":
+        w(f"chs{j} = 2.0", indent)
+        return
+    if law == "vj":
+        # u < 3: h = 1 - u/3 + u^2/27 = (s^2 - U s/3 + U^2/27) / s^2; else h = 1/u = s / U
+        for side in ("l", "r"):
+            U, sv = f"cU{side}{j}", f"cs{side}{j}"
+            w(f"cc{side}{j} = {U} < 3.0 * {sv}", indent)
+            w(f"cN{side}{j} = {sv} * {sv} - {U} * {sv} * THIRD + {U} * {U} * NINTH_THIRD if cc{side}{j} else {sv}",
+              indent)
+            w(f"cD{side}{j} = {sv} * {sv} if cc{side}{j} else {U}", indent)
+        w(f"chs{j} = (cNl{j} * cDr{j} + cNr{j} * cDl{j}) / (cDl{j} * cDr{j})", indent)
+        return
+    # polach, as _contact: u from U with one division for both wheels, then each h = N / D
+    # (arctan(zs)/zs = can/cad branch-free) and their sum over one division
+    w(f"cis{j} = 1.0 / (csl{j} * csr{j})", indent)
+    w(f"cul{j} = cUl{j} * csr{j} * cis{j}; cur{j} = cUr{j} * csl{j} * cis{j}", indent)
+    for side in ("l", "r"):
+        u, t = f"cu{side}{j}", f"{side}{j}"
+        w(f"cza_{t} = kza * {u}; czs_{t} = kzs * {u}", indent)
+        _atan_over_z(w, f"czs_{t}", t, indent)
+        w(f"c1z_{t} = 1.0 + cza_{t} * cza_{t}", indent)
+        w(f"cN{t} = hka * cad_{t} + hks * can_{t} * c1z_{t}; cD{t} = c1z_{t} * cad_{t}", indent)
+    w(f"chs{j} = (cNl{j} * cDr{j} + cNr{j} * cDl{j}) / (cDl{j} * cDr{j})", indent)
+
+
+def gen_vehicle_table_rk4(w: _Code, tag: str, n: int, K: int, pa, coords, n_q: int, law: str) -> None:
+    """RK4 of a vehicle with the profiles' contact table on every wheelset (``vx_table_rk4_<law>_<tag>``).
+
+    Each RK4 stage is two passes over the block's lanes: the table rows of every wheelset's
+    d = y - eta (``_table_rows``, scalar: its loads are gathers), then the stage's forces and state
+    update (no gather in its loop, so it vectorises). With the gathers in the stage's loop, the
+    dense kernel's form, that loop runs scalar throughout (docs/performance.md).
+    """
+    name = f"vx_table_rk4_{law}_{tag}"
+    args = ("x, eta, offs, n_steps, a, cw, k_a, k_s, r, dt, out, states, sumsq, vmax, want_out, want_states, "
+            "want_vmax, inv_v, tab, tab_d0, tab_inv_h")
+    nz = 2 * n + 2 * K
+    C = TABLE_COLUMNS
+    w("")
+    w("")
+    w("@njit(**_JIT)")
+    w(f"def _{name}_block(blk, {args}):")
+    w(f'"""One block of LANES lanes of :func:`{name}`."""', 1)
+    w("l0 = blk * LANES", 1)
+    w("ny = sumsq.shape[0]", 1)
+    for arr, rows in (("xs", n), ("st", n), ("acc", n), ("zs", nz), ("u0", K), ("uh", K), ("u1", K), ("dd", K),
+                      ("tb", K * C)):
+        w(f"{arr} = np.empty(({rows}, LANES))", 1)
+    w("y = np.empty(LANES)", 1)
+    w("sq = np.empty((ny, LANES))", 1)
+    w(f"for i in range({n}):", 1)
+    w("for l in range(LANES):", 2)
+    w("xs[i, l] = x[i, l0 + l]", 3)
+    w("for i in range(ny):", 1)
+    w("for l in range(LANES):", 2)
+    w("sq[i, l] = sumsq[i, l0 + l]", 3)
+    _vmax_init(w)
+    rows_a = {i: [j for (r_, j) in pa if r_ == i] for i in range(n)}
+    for i in range(n):
+        if rows_a[i]:
+            w("; ".join(f"a{i}_{j} = a[{i}, {j}]" for j in rows_a[i]), 1)
+    for j in range(K):  # cw columns as simulator.engine._generic_kernels.CW_*
+        w(f"f{j} = cw[{j}, 0]; e{j} = cw[{j}, 1]; us{j} = cw[{j}, 3]; im{j} = cw[{j}, 6]; ii{j} = cw[{j}, 7]; "
+          f"q{j} = cw[{j}, 8]; ir{j} = cw[{j}, 9]", 1)
+    if law == "polach":
+        w("kza = QUARTER_PI * k_a; kzs = QUARTER_PI * k_s; hka = 0.5 * k_a; hks = 0.5 * k_s", 1)
+    w("iv = inv_v", 1)
+    w("top = tab.shape[0] - 1.0; kmax = tab.shape[0] - 2", 1)
+    w("h = dt; h2 = 0.5 * dt; h6 = dt / 6.0", 1)
+    w("for k in range(n_steps):", 1)
+    w("_read_inputs(u0, eta, offs, 2 * k, l0)", 2)
+    w("_read_inputs(uh, eta, offs, 2 * k + 1, l0)", 2)
+    w("_read_inputs(u1, eta, offs, 2 * k + 2, l0)", 2)
+    w("if want_states:", 2)
+    w(f"for i in range({n}):", 3)
+    w("for l in range(LANES):", 4)
+    w("states[k, i, l0 + l] = xs[i, l]", 5)
+    w("if want_vmax:", 2)
+    w("for l in range(LANES):", 3)
+    for j, (iy, ip) in enumerate(coords):
+        w(f"dv = abs(xs[{iy}, l] - u0[{j}, l])", 4)
+        w("vm0[l] = dv if dv > vm0[l] else vm0[l]", 4)
+        w(f"dv = abs(xs[{n_q + iy}, l] * inv_v - xs[{ip}, l])", 4)
+        w("vm1[l] = dv if dv > vm1[l] else vm1[l]", 4)
+    w("for l in range(LANES):", 2)
+    w("; ".join(f"dd[{j}, l] = xs[{coords[j][0]}, l] - u0[{j}, l]" for j in range(K)), 3)
+    nxt = {1: ("h2", "uh"), 2: ("h2", "uh"), 3: ("h", "u1")}
+    extra = {}
+    for j, (iy, ip) in enumerate(coords):
+        extra[n_q + iy] = f" + im{j} * lat{j}"
+        extra[n_q + ip] = f" + ii{j} * yaw{j}"
+    for stage in (1, 2, 3, 4):
+        w(f"# stage {stage}: the table at every wheelset's d, then the forces and the update", 2)
+        w("_table_rows(dd, tab, tab_d0, tab_inv_h, top, kmax, tb)", 2)
+        w("for l in range(LANES):", 2)
+        ind = 3
+        src = "xs" if stage == 1 else "st"
+        w("; ".join(f"x{i} = {src}[{i}, l]" for i in range(n)), ind)
+        for j, (iy, ip) in enumerate(coords):
+            w(f"cdr{j} = tb[{C * j}, l]; cdt{j} = tb[{C * j + 1}, l]; csl{j} = tb[{C * j + 2}, l]; "
+              f"csr{j} = tb[{C * j + 3}, l]", ind)
+            w(f"cxy{j} = x{n_q + iy} * iv - x{ip}", ind)
+            w(f"cxx{j} = e{j} * x{n_q + ip} * iv + cdr{j} * ir{j}", ind)
+            w(f"csy{j} = cxy{j} * csl{j}; ccy{j} = cxy{j} * csr{j}", ind)
+            # U = u sec delta per wheel: u = f |xi| / (mu N) in the contact plane, N = Q sec delta
+            w(f"cUl{j} = us{j} * math.sqrt(cxx{j} * cxx{j} + csy{j} * csy{j})", ind)
+            w(f"cUr{j} = us{j} * math.sqrt(cxx{j} * cxx{j} + ccy{j} * ccy{j})", ind)
+            _table_saturation_pair(w, law, j, ind)
+            w(f"lat{j} = -f{j} * cxy{j} * chs{j} + q{j} * cdt{j}", ind)
+            w(f"yaw{j} = -e{j} * f{j} * cxx{j} * chs{j}", ind)
+        for i in range(n):
+            terms = [f"a{i}_{j} * x{j}" for j in rows_a[i]]
+            w(f"k{i} = " + (_sum(terms) if terms else "0.0") + extra.get(i, ""), ind)
+        if stage == 1:
+            zvals = [f"x{i}" for i in range(n)] + [f"u0[{j}, l]" for j in range(K)] + \
+                [f"k{i}" for i in range(n)] + [f"lat{j}" for j in range(K)]
+            for jz, val in enumerate(zvals):
+                w(f"zs[{jz}, l] = {val}", ind)
+            for i in range(n):
+                w(f"acc[{i}, l] = k{i}", ind)
+        elif stage in (2, 3):
+            for i in range(n):
+                w(f"acc[{i}, l] += 2.0 * k{i}", ind)
+        if stage < 4:
+            hh, un = nxt[stage]
+            for i in range(n):
+                w(f"st[{i}, l] = " + (f"x{i}" if stage == 1 else f"xs[{i}, l]") + f" + {hh} * k{i}", ind)
+            w("; ".join(f"dd[{j}, l] = st[{coords[j][0]}, l] - {un}[{j}, l]" for j in range(K)), ind)
+        else:
+            for i in range(n):
+                w(f"xs[{i}, l] += h6 * (acc[{i}, l] + k{i})", ind)
+        if stage == 1:
+            # outputs y = r z at the start of the step (z in zs; r's zeros skipped)
+            w("for i in range(ny):", 2)
+            w("for l in range(LANES):", 3)
+            w("y[l] = 0.0", 4)
+            w(f"for j in range({nz}):", 3)
+            w("c = r[i, j]", 4)
+            w("if c != 0.0:", 4)
+            w("for l in range(LANES):", 5)
+            w("y[l] += c * zs[j, l]", 6)
+            w("for l in range(LANES):", 3)
+            w("sq[i, l] += y[l] * y[l]", 4)
+            w("if want_out:", 3)
+            w("for l in range(LANES):", 4)
+            w("out[k, i, l0 + l] = y[l]", 5)
+    _v_epilogue(w, n)
+    w("")
+    w("")
+    w("@njit(**_PJIT)")
+    w(f"def {name}({args}):")
+    w(f'"""Classical RK4 steps of a vehicle of {n} states and {K} wheelsets, the contact table on every', 1)
+    w(f"wheelset, creep law {law!r} (TABLE_STRUCTURES[{tag!r}]): the lines of", 1)
+    w(":func:`simulator.engine._generic_kernels.nonlinear_rk4_chunk` on its table's path, on the", 1)
+    w("structural non-zeros of the suspension's first-order matrix ``a``; ``tab`` (n, 8) the table's", 1)
+    w('four columns (TABLE_COLUMNS) at its nodes and their forward differences. Outputs y = r z."""', 1)
+    w("for blk in prange(x.shape[1] // LANES):", 1)
+    w(f"_{name}_block(np.int64(blk), {args})", 2)
+
+
 def generate_vehicles(lanes: int = 32) -> str:
     """The text of ``simulator/engine/_vehicle_kernels.py``."""
     w = _Code()
@@ -1160,6 +1392,23 @@ def generate_vehicles(lanes: int = 32) -> str:
     for tag, (n, K, pa, pb, _) in structures.items():
         gen_vehicle_exact_modal(w, tag, n, K)
         gen_vehicle_rk4(w, tag, n, K, pa, pb)
+    tables = {tag: _table_structure(tag) for tag in TABLE_STRUCTURES}
+    w("")
+    w("")
+    w("# " + "-" * 78)
+    w("# the profiles' contact table on every wheelset (issue 25): RK4, one kernel per creep law and structure")
+    w("# " + "-" * 78)
+    w("#: tag -> (vehicle, n states, K wheelsets, wheelset (lateral, yaw) coordinates, n_q) of the table kernels.")
+    w("TABLE_STRUCTURES = " + repr({t: (s[5], s[0], s[1], s[3], s[4]) for t, s in tables.items()}))
+    w("#: tag -> the structural non-zeros of the suspension's first-order matrix the table kernels multiply.")
+    w("TABLE_PATTERNS = " + repr({t: tuple(s[2]) for t, s in tables.items()}))
+    w("#: creep-law suffix -> simulator.model.contact.CREEP_LAWS code.")
+    w("TABLE_LAWS = " + repr(TABLE_LAWS))
+    w(TABLE_CONSTANTS)
+    w(TABLE_ROWS)
+    for tag, (n, K, pa, coords, n_q, _) in tables.items():
+        for law in TABLE_LAWS:
+            gen_vehicle_table_rk4(w, tag, n, K, pa, coords, n_q, law)
     return w.text()
 
 

@@ -392,6 +392,66 @@ def test_the_coach_on_the_contact_table_with_every_wheelset_on_its_flange(coach,
                   <= 2.0 * np.max(np.abs(out - out_half[::2]), axis=0) / o_scale + 1e-7)
 
 
+@pytest.mark.parametrize("law", LAWS)
+def test_the_paper_bogie_s_generated_table_kernel_is_the_dense_one(law):
+    # Expected: the dense kernel of any vehicle on the same table (checked against DOP853 on the
+    # coach above, every wheelset on its flange), 300 steps at 300 km/h from both wheelsets 9 mm off
+    # the track on opposite sides (beyond the 6.2 mm where the flange takes over; the largest
+    # displacements reached are asserted). Same equations, sums in another order and the
+    # interpolation as v_k + f (v_k+1 - v_k): rounding only, measured 1e-12 relative at most (the
+    # guiding forces; 1e-14 for the states); 1e-10 leaves room for another platform's FMA
+    # contraction, and a wrong table (the normal forces' sign) moves them by more than 1e-2.
+    from simulator.engine._vehicle_kernels import TABLE_STRUCTURES
+
+    c = with_profiles(Contact(creep_law=law, profiles=True))
+    model = VehicleModel(y32_vehicle(Y32))
+    names = ["frame_acceleration_front", "wheelset_track_displacement_front", "guiding_force_front",
+             "guiding_force_rear"]
+    outs = tuple(model.resolve_outputs(names))
+    V, dt, n_a, n_steps, L = 300 * KMH, 5e-4, 8, 300, 64
+    rng = np.random.default_rng(5)
+    eta = np.cumsum(rng.normal(0.0, 5e-5, (2 * n_steps + 1 + n_a, L)), axis=0)
+    eta = np.ascontiguousarray(eta - eta.mean(axis=0))
+
+    def run(generated, wrong=False):
+        nl = VehicleNonlinearModel(model, V, c, dt, outs, (n_a, 0), generated_kernels=generated)
+        assert nl.operands()["table_kernel"] == ("y32_bogie" if generated else "")
+        if wrong:
+            nl._ops["tab"][:, [1, 5]] *= -1.0
+        x = np.zeros((12, L))
+        x[2], x[4] = 0.009, -0.009
+        vm = np.zeros((2, L))
+        r = nl.advance(eta, n_a, x, n_steps, out=True, states=True, vmax=vm)
+        return r.states, r.out, vm, x
+
+    gen, dense = run(True), run(False)
+    assert "y32_bogie" in TABLE_STRUCTURES
+    states_scale = np.max(np.abs(dense[0]), axis=(0, 2))
+    assert np.all(np.max(np.abs(gen[0] - dense[0]), axis=(0, 2)) <= 1e-10 * states_scale)
+    for i in range(len(names)):
+        assert np.max(np.abs(gen[1][:, i] - dense[1][:, i])) <= 1e-10 * np.max(np.abs(dense[1][:, i])), names[i]
+    assert np.allclose(gen[2], dense[2], rtol=1e-10, atol=0.0) and np.allclose(gen[3], dense[3], rtol=1e-10,
+                                                                               atol=1e-16)
+    assert np.min(dense[2][0]) > c.clearance_m  # every lane on its flange
+    bad = run(True, wrong=True)
+    assert np.max(np.abs(bad[1][:, 2] - dense[1][:, 2])) > 1e-2 * np.max(np.abs(dense[1][:, 2]))
+
+
+def test_a_vehicle_without_a_generated_table_kernel_runs_the_dense_one(coach):
+    # the coach has no generated table kernel (TABLE_STRUCTURES), nor has the paper's bogie once its
+    # suspension has a non-zero outside the generated pattern (a lateral stiffness on the yaw row)
+    c = with_profiles(Contact(profiles=True))
+    assert VehicleNonlinearModel(VehicleModel(coach), 300 * KMH, c, 5e-4, (), (0, 0, 0, 0)).operands()[
+        "table_kernel"] == ""
+    from simulator.engine.nonlinear import _table_kernel
+
+    model = VehicleModel(y32_vehicle(Y32))
+    a = model.suspension_first_order().copy()
+    assert _table_kernel(model, a) == "y32_bogie"
+    a[9, 0] = 1.0
+    assert _table_kernel(model, a) == ""
+
+
 def test_a_conical_pair_on_the_table_is_the_constant_conicity_model(tmp_path):
     # Expected: the paper's bogie with today's contact (linear creep, no flange) at gamma_e = the
     # table's equivalent conicity. A cone on a knife edge has Delta r linear in d (to the roll's second

@@ -192,7 +192,8 @@ def _nonlinear_derivative(xt, u, a, wy, wpsi, n_q, cw, law, k_a, k_s, inv_v, dx,
             for l in range(lanes):
                 d = xt[iy, l] - u[w, l]
                 t = (d - tab_d0) * tab_inv_h
-                t = 0.0 if t < 0.0 else (top if t > top else t)
+                t = t if t > 0.0 else 0.0  # (so written, a NaN reads the first row, never outside)
+                t = t if t < top else top
                 k = int(t)
                 k = n_tab - 2 if k > n_tab - 2 else k
                 fr = t - k

@@ -10,7 +10,12 @@ innermost, so that it vectorises); the matrices stay runtime arguments. Layout a
 :mod:`simulator.engine._kernels`, with K inputs each read at its own row offset ``offs[j]``
 (rk4: rows 2k, 2k + 1, 2k + 2 plus the offset; exact: rows k, k + 1). The validity maxima take
 each wheelset's lateral, lateral-rate and yaw states (``wy``, ``wyd``, ``wpsi``).
+
+The nonlinear contact of the profiles' tables (issue 25) has RK4 kernels of its own per structure of
+:data:`TABLE_STRUCTURES` and creep law, ``vx_table_rk4_<law>_<tag>``, on the same layout.
 """
+
+import math
 
 import numpy as np
 from numba import njit, prange
@@ -1290,3 +1295,1383 @@ def vx_rk4_coach_y32_no_yaw_dampers(x, eta, offs, n_steps, a, b, c, d, dt, out, 
     y = c x + d u(t_k) (c, d padded to a multiple of 3 rows)."""
     for blk in prange(x.shape[1] // LANES):
         _vx_rk4_coach_y32_no_yaw_dampers_block(np.int64(blk), x, eta, offs, n_steps, a, b, c, d, dt, out, states, sumsq, vmax, want_out, want_states, want_vmax, wy, wyd, wpsi, inv_v)
+
+
+# ------------------------------------------------------------------------------
+# the profiles' contact table on every wheelset (issue 25): RK4, one kernel per creep law and structure
+# ------------------------------------------------------------------------------
+#: tag -> (vehicle, n states, K wheelsets, wheelset (lateral, yaw) coordinates, n_q) of the table kernels.
+TABLE_STRUCTURES = {'y32_bogie': ('y32-bogie', 12, 2, ((2, 3), (4, 5)), 6)}
+#: tag -> the structural non-zeros of the suspension's first-order matrix the table kernels multiply.
+TABLE_PATTERNS = {'y32_bogie': ((0, 6), (1, 7), (2, 8), (3, 9), (4, 10), (5, 11), (6, 0), (6, 2), (6, 4), (6, 6), (6, 8), (6, 10), (7, 1), (7, 2), (7, 3), (7, 4), (7, 5), (7, 7), (7, 8), (7, 9), (7, 10), (7, 11), (8, 0), (8, 1), (8, 2), (8, 6), (8, 7), (8, 8), (9, 1), (9, 3), (9, 7), (9, 9), (10, 0), (10, 1), (10, 4), (10, 6), (10, 7), (10, 10), (11, 1), (11, 5), (11, 7), (11, 11))}
+#: creep-law suffix -> simulator.model.contact.CREEP_LAWS code.
+TABLE_LAWS = {'linear': 0, 'vj': 1, 'polach': 2}
+THIRD = 1.0 / 3.0
+NINTH_THIRD = 1.0 / 27.0
+QUARTER_PI = 0.25 * math.pi
+T3P8 = 2.41421356237309504880
+TP8 = 0.41421356237309504880
+PIO2 = 1.57079632679489661923
+PIO4 = 7.85398163397448309616e-1
+ATAN_P0, ATAN_P1, ATAN_P2, ATAN_P3 = (-0.3333333333331273, -0.3876873084883148, -0.09782529993088593,
+                                      -0.0009281316626099974)
+ATAN_Q1, ATAN_Q2, ATAN_Q3 = (1.76306192536776, 0.9227416316518791, 0.1341646050109196)
+
+
+@njit(**_JIT)
+def _table_rows(dd, tab, d0, inv_h, top, kmax, tb):
+    """tb[4 j + c, l] = column c of the table at dd[j, l], interpolated linearly between its nodes
+    (clamped at the ends; a NaN reads the first node, so that a diverged lane never reads outside).
+    One scalar loop: the index arithmetic beside the gathers ran 8 % faster than in a vector loop of
+    its own (an int64 conversion has no AVX2 vector form)."""
+    for j in range(dd.shape[0]):
+        for l in range(LANES):
+            t = (dd[j, l] - d0) * inv_h
+            t = t if t > 0.0 else 0.0
+            t = t if t < top else top
+            i = int(t)
+            i = i if i < kmax else kmax
+            f = t - i
+            tb[4 * j, l] = tab[i, 0] + f * tab[i, 4]
+            tb[4 * j + 1, l] = tab[i, 1] + f * tab[i, 5]
+            tb[4 * j + 2, l] = tab[i, 2] + f * tab[i, 6]
+            tb[4 * j + 3, l] = tab[i, 3] + f * tab[i, 7]
+
+
+@njit(**_JIT)
+def _vx_table_rk4_linear_y32_bogie_block(blk, x, eta, offs, n_steps, a, cw, k_a, k_s, r, dt, out, states, sumsq, vmax, want_out, want_states, want_vmax, inv_v, tab, tab_d0, tab_inv_h):
+    """One block of LANES lanes of :func:`vx_table_rk4_linear_y32_bogie`."""
+    l0 = blk * LANES
+    ny = sumsq.shape[0]
+    xs = np.empty((12, LANES))
+    st = np.empty((12, LANES))
+    acc = np.empty((12, LANES))
+    zs = np.empty((28, LANES))
+    u0 = np.empty((2, LANES))
+    uh = np.empty((2, LANES))
+    u1 = np.empty((2, LANES))
+    dd = np.empty((2, LANES))
+    tb = np.empty((8, LANES))
+    y = np.empty(LANES)
+    sq = np.empty((ny, LANES))
+    for i in range(12):
+        for l in range(LANES):
+            xs[i, l] = x[i, l0 + l]
+    for i in range(ny):
+        for l in range(LANES):
+            sq[i, l] = sumsq[i, l0 + l]
+    vm0 = np.zeros(LANES)
+    vm1 = np.zeros(LANES)
+    if want_vmax:
+        for l in range(LANES):
+            vm0[l] = vmax[0, l0 + l]; vm1[l] = vmax[1, l0 + l]
+    a0_6 = a[0, 6]
+    a1_7 = a[1, 7]
+    a2_8 = a[2, 8]
+    a3_9 = a[3, 9]
+    a4_10 = a[4, 10]
+    a5_11 = a[5, 11]
+    a6_0 = a[6, 0]; a6_2 = a[6, 2]; a6_4 = a[6, 4]; a6_6 = a[6, 6]; a6_8 = a[6, 8]; a6_10 = a[6, 10]
+    a7_1 = a[7, 1]; a7_2 = a[7, 2]; a7_3 = a[7, 3]; a7_4 = a[7, 4]; a7_5 = a[7, 5]; a7_7 = a[7, 7]; a7_8 = a[7, 8]; a7_9 = a[7, 9]; a7_10 = a[7, 10]; a7_11 = a[7, 11]
+    a8_0 = a[8, 0]; a8_1 = a[8, 1]; a8_2 = a[8, 2]; a8_6 = a[8, 6]; a8_7 = a[8, 7]; a8_8 = a[8, 8]
+    a9_1 = a[9, 1]; a9_3 = a[9, 3]; a9_7 = a[9, 7]; a9_9 = a[9, 9]
+    a10_0 = a[10, 0]; a10_1 = a[10, 1]; a10_4 = a[10, 4]; a10_6 = a[10, 6]; a10_7 = a[10, 7]; a10_10 = a[10, 10]
+    a11_1 = a[11, 1]; a11_5 = a[11, 5]; a11_7 = a[11, 7]; a11_11 = a[11, 11]
+    f0 = cw[0, 0]; e0 = cw[0, 1]; us0 = cw[0, 3]; im0 = cw[0, 6]; ii0 = cw[0, 7]; q0 = cw[0, 8]; ir0 = cw[0, 9]
+    f1 = cw[1, 0]; e1 = cw[1, 1]; us1 = cw[1, 3]; im1 = cw[1, 6]; ii1 = cw[1, 7]; q1 = cw[1, 8]; ir1 = cw[1, 9]
+    iv = inv_v
+    top = tab.shape[0] - 1.0; kmax = tab.shape[0] - 2
+    h = dt; h2 = 0.5 * dt; h6 = dt / 6.0
+    for k in range(n_steps):
+        _read_inputs(u0, eta, offs, 2 * k, l0)
+        _read_inputs(uh, eta, offs, 2 * k + 1, l0)
+        _read_inputs(u1, eta, offs, 2 * k + 2, l0)
+        if want_states:
+            for i in range(12):
+                for l in range(LANES):
+                    states[k, i, l0 + l] = xs[i, l]
+        if want_vmax:
+            for l in range(LANES):
+                dv = abs(xs[2, l] - u0[0, l])
+                vm0[l] = dv if dv > vm0[l] else vm0[l]
+                dv = abs(xs[8, l] * inv_v - xs[3, l])
+                vm1[l] = dv if dv > vm1[l] else vm1[l]
+                dv = abs(xs[4, l] - u0[1, l])
+                vm0[l] = dv if dv > vm0[l] else vm0[l]
+                dv = abs(xs[10, l] * inv_v - xs[5, l])
+                vm1[l] = dv if dv > vm1[l] else vm1[l]
+        for l in range(LANES):
+            dd[0, l] = xs[2, l] - u0[0, l]; dd[1, l] = xs[4, l] - u0[1, l]
+        # stage 1: the table at every wheelset's d, then the forces and the update
+        _table_rows(dd, tab, tab_d0, tab_inv_h, top, kmax, tb)
+        for l in range(LANES):
+            x0 = xs[0, l]; x1 = xs[1, l]; x2 = xs[2, l]; x3 = xs[3, l]; x4 = xs[4, l]; x5 = xs[5, l]; x6 = xs[6, l]; x7 = xs[7, l]; x8 = xs[8, l]; x9 = xs[9, l]; x10 = xs[10, l]; x11 = xs[11, l]
+            cdr0 = tb[0, l]; cdt0 = tb[1, l]; csl0 = tb[2, l]; csr0 = tb[3, l]
+            cxy0 = x8 * iv - x3
+            cxx0 = e0 * x9 * iv + cdr0 * ir0
+            csy0 = cxy0 * csl0; ccy0 = cxy0 * csr0
+            cUl0 = us0 * math.sqrt(cxx0 * cxx0 + csy0 * csy0)
+            cUr0 = us0 * math.sqrt(cxx0 * cxx0 + ccy0 * ccy0)
+            chs0 = 2.0
+            lat0 = -f0 * cxy0 * chs0 + q0 * cdt0
+            yaw0 = -e0 * f0 * cxx0 * chs0
+            cdr1 = tb[4, l]; cdt1 = tb[5, l]; csl1 = tb[6, l]; csr1 = tb[7, l]
+            cxy1 = x10 * iv - x5
+            cxx1 = e1 * x11 * iv + cdr1 * ir1
+            csy1 = cxy1 * csl1; ccy1 = cxy1 * csr1
+            cUl1 = us1 * math.sqrt(cxx1 * cxx1 + csy1 * csy1)
+            cUr1 = us1 * math.sqrt(cxx1 * cxx1 + ccy1 * ccy1)
+            chs1 = 2.0
+            lat1 = -f1 * cxy1 * chs1 + q1 * cdt1
+            yaw1 = -e1 * f1 * cxx1 * chs1
+            k0 = a0_6 * x6
+            k1 = a1_7 * x7
+            k2 = a2_8 * x8
+            k3 = a3_9 * x9
+            k4 = a4_10 * x10
+            k5 = a5_11 * x11
+            k6 = a6_0 * x0 + a6_2 * x2 + a6_4 * x4 + a6_6 * x6 + a6_8 * x8 + a6_10 * x10
+            k7 = a7_1 * x1 + a7_2 * x2 + a7_3 * x3 + a7_4 * x4 + a7_5 * x5 + a7_7 * x7 + a7_8 * x8 + a7_9 * x9 + a7_10 * x10 + a7_11 * x11
+            k8 = a8_0 * x0 + a8_1 * x1 + a8_2 * x2 + a8_6 * x6 + a8_7 * x7 + a8_8 * x8 + im0 * lat0
+            k9 = a9_1 * x1 + a9_3 * x3 + a9_7 * x7 + a9_9 * x9 + ii0 * yaw0
+            k10 = a10_0 * x0 + a10_1 * x1 + a10_4 * x4 + a10_6 * x6 + a10_7 * x7 + a10_10 * x10 + im1 * lat1
+            k11 = a11_1 * x1 + a11_5 * x5 + a11_7 * x7 + a11_11 * x11 + ii1 * yaw1
+            zs[0, l] = x0
+            zs[1, l] = x1
+            zs[2, l] = x2
+            zs[3, l] = x3
+            zs[4, l] = x4
+            zs[5, l] = x5
+            zs[6, l] = x6
+            zs[7, l] = x7
+            zs[8, l] = x8
+            zs[9, l] = x9
+            zs[10, l] = x10
+            zs[11, l] = x11
+            zs[12, l] = u0[0, l]
+            zs[13, l] = u0[1, l]
+            zs[14, l] = k0
+            zs[15, l] = k1
+            zs[16, l] = k2
+            zs[17, l] = k3
+            zs[18, l] = k4
+            zs[19, l] = k5
+            zs[20, l] = k6
+            zs[21, l] = k7
+            zs[22, l] = k8
+            zs[23, l] = k9
+            zs[24, l] = k10
+            zs[25, l] = k11
+            zs[26, l] = lat0
+            zs[27, l] = lat1
+            acc[0, l] = k0
+            acc[1, l] = k1
+            acc[2, l] = k2
+            acc[3, l] = k3
+            acc[4, l] = k4
+            acc[5, l] = k5
+            acc[6, l] = k6
+            acc[7, l] = k7
+            acc[8, l] = k8
+            acc[9, l] = k9
+            acc[10, l] = k10
+            acc[11, l] = k11
+            st[0, l] = x0 + h2 * k0
+            st[1, l] = x1 + h2 * k1
+            st[2, l] = x2 + h2 * k2
+            st[3, l] = x3 + h2 * k3
+            st[4, l] = x4 + h2 * k4
+            st[5, l] = x5 + h2 * k5
+            st[6, l] = x6 + h2 * k6
+            st[7, l] = x7 + h2 * k7
+            st[8, l] = x8 + h2 * k8
+            st[9, l] = x9 + h2 * k9
+            st[10, l] = x10 + h2 * k10
+            st[11, l] = x11 + h2 * k11
+            dd[0, l] = st[2, l] - uh[0, l]; dd[1, l] = st[4, l] - uh[1, l]
+        for i in range(ny):
+            for l in range(LANES):
+                y[l] = 0.0
+            for j in range(28):
+                c = r[i, j]
+                if c != 0.0:
+                    for l in range(LANES):
+                        y[l] += c * zs[j, l]
+            for l in range(LANES):
+                sq[i, l] += y[l] * y[l]
+            if want_out:
+                for l in range(LANES):
+                    out[k, i, l0 + l] = y[l]
+        # stage 2: the table at every wheelset's d, then the forces and the update
+        _table_rows(dd, tab, tab_d0, tab_inv_h, top, kmax, tb)
+        for l in range(LANES):
+            x0 = st[0, l]; x1 = st[1, l]; x2 = st[2, l]; x3 = st[3, l]; x4 = st[4, l]; x5 = st[5, l]; x6 = st[6, l]; x7 = st[7, l]; x8 = st[8, l]; x9 = st[9, l]; x10 = st[10, l]; x11 = st[11, l]
+            cdr0 = tb[0, l]; cdt0 = tb[1, l]; csl0 = tb[2, l]; csr0 = tb[3, l]
+            cxy0 = x8 * iv - x3
+            cxx0 = e0 * x9 * iv + cdr0 * ir0
+            csy0 = cxy0 * csl0; ccy0 = cxy0 * csr0
+            cUl0 = us0 * math.sqrt(cxx0 * cxx0 + csy0 * csy0)
+            cUr0 = us0 * math.sqrt(cxx0 * cxx0 + ccy0 * ccy0)
+            chs0 = 2.0
+            lat0 = -f0 * cxy0 * chs0 + q0 * cdt0
+            yaw0 = -e0 * f0 * cxx0 * chs0
+            cdr1 = tb[4, l]; cdt1 = tb[5, l]; csl1 = tb[6, l]; csr1 = tb[7, l]
+            cxy1 = x10 * iv - x5
+            cxx1 = e1 * x11 * iv + cdr1 * ir1
+            csy1 = cxy1 * csl1; ccy1 = cxy1 * csr1
+            cUl1 = us1 * math.sqrt(cxx1 * cxx1 + csy1 * csy1)
+            cUr1 = us1 * math.sqrt(cxx1 * cxx1 + ccy1 * ccy1)
+            chs1 = 2.0
+            lat1 = -f1 * cxy1 * chs1 + q1 * cdt1
+            yaw1 = -e1 * f1 * cxx1 * chs1
+            k0 = a0_6 * x6
+            k1 = a1_7 * x7
+            k2 = a2_8 * x8
+            k3 = a3_9 * x9
+            k4 = a4_10 * x10
+            k5 = a5_11 * x11
+            k6 = a6_0 * x0 + a6_2 * x2 + a6_4 * x4 + a6_6 * x6 + a6_8 * x8 + a6_10 * x10
+            k7 = a7_1 * x1 + a7_2 * x2 + a7_3 * x3 + a7_4 * x4 + a7_5 * x5 + a7_7 * x7 + a7_8 * x8 + a7_9 * x9 + a7_10 * x10 + a7_11 * x11
+            k8 = a8_0 * x0 + a8_1 * x1 + a8_2 * x2 + a8_6 * x6 + a8_7 * x7 + a8_8 * x8 + im0 * lat0
+            k9 = a9_1 * x1 + a9_3 * x3 + a9_7 * x7 + a9_9 * x9 + ii0 * yaw0
+            k10 = a10_0 * x0 + a10_1 * x1 + a10_4 * x4 + a10_6 * x6 + a10_7 * x7 + a10_10 * x10 + im1 * lat1
+            k11 = a11_1 * x1 + a11_5 * x5 + a11_7 * x7 + a11_11 * x11 + ii1 * yaw1
+            acc[0, l] += 2.0 * k0
+            acc[1, l] += 2.0 * k1
+            acc[2, l] += 2.0 * k2
+            acc[3, l] += 2.0 * k3
+            acc[4, l] += 2.0 * k4
+            acc[5, l] += 2.0 * k5
+            acc[6, l] += 2.0 * k6
+            acc[7, l] += 2.0 * k7
+            acc[8, l] += 2.0 * k8
+            acc[9, l] += 2.0 * k9
+            acc[10, l] += 2.0 * k10
+            acc[11, l] += 2.0 * k11
+            st[0, l] = xs[0, l] + h2 * k0
+            st[1, l] = xs[1, l] + h2 * k1
+            st[2, l] = xs[2, l] + h2 * k2
+            st[3, l] = xs[3, l] + h2 * k3
+            st[4, l] = xs[4, l] + h2 * k4
+            st[5, l] = xs[5, l] + h2 * k5
+            st[6, l] = xs[6, l] + h2 * k6
+            st[7, l] = xs[7, l] + h2 * k7
+            st[8, l] = xs[8, l] + h2 * k8
+            st[9, l] = xs[9, l] + h2 * k9
+            st[10, l] = xs[10, l] + h2 * k10
+            st[11, l] = xs[11, l] + h2 * k11
+            dd[0, l] = st[2, l] - uh[0, l]; dd[1, l] = st[4, l] - uh[1, l]
+        # stage 3: the table at every wheelset's d, then the forces and the update
+        _table_rows(dd, tab, tab_d0, tab_inv_h, top, kmax, tb)
+        for l in range(LANES):
+            x0 = st[0, l]; x1 = st[1, l]; x2 = st[2, l]; x3 = st[3, l]; x4 = st[4, l]; x5 = st[5, l]; x6 = st[6, l]; x7 = st[7, l]; x8 = st[8, l]; x9 = st[9, l]; x10 = st[10, l]; x11 = st[11, l]
+            cdr0 = tb[0, l]; cdt0 = tb[1, l]; csl0 = tb[2, l]; csr0 = tb[3, l]
+            cxy0 = x8 * iv - x3
+            cxx0 = e0 * x9 * iv + cdr0 * ir0
+            csy0 = cxy0 * csl0; ccy0 = cxy0 * csr0
+            cUl0 = us0 * math.sqrt(cxx0 * cxx0 + csy0 * csy0)
+            cUr0 = us0 * math.sqrt(cxx0 * cxx0 + ccy0 * ccy0)
+            chs0 = 2.0
+            lat0 = -f0 * cxy0 * chs0 + q0 * cdt0
+            yaw0 = -e0 * f0 * cxx0 * chs0
+            cdr1 = tb[4, l]; cdt1 = tb[5, l]; csl1 = tb[6, l]; csr1 = tb[7, l]
+            cxy1 = x10 * iv - x5
+            cxx1 = e1 * x11 * iv + cdr1 * ir1
+            csy1 = cxy1 * csl1; ccy1 = cxy1 * csr1
+            cUl1 = us1 * math.sqrt(cxx1 * cxx1 + csy1 * csy1)
+            cUr1 = us1 * math.sqrt(cxx1 * cxx1 + ccy1 * ccy1)
+            chs1 = 2.0
+            lat1 = -f1 * cxy1 * chs1 + q1 * cdt1
+            yaw1 = -e1 * f1 * cxx1 * chs1
+            k0 = a0_6 * x6
+            k1 = a1_7 * x7
+            k2 = a2_8 * x8
+            k3 = a3_9 * x9
+            k4 = a4_10 * x10
+            k5 = a5_11 * x11
+            k6 = a6_0 * x0 + a6_2 * x2 + a6_4 * x4 + a6_6 * x6 + a6_8 * x8 + a6_10 * x10
+            k7 = a7_1 * x1 + a7_2 * x2 + a7_3 * x3 + a7_4 * x4 + a7_5 * x5 + a7_7 * x7 + a7_8 * x8 + a7_9 * x9 + a7_10 * x10 + a7_11 * x11
+            k8 = a8_0 * x0 + a8_1 * x1 + a8_2 * x2 + a8_6 * x6 + a8_7 * x7 + a8_8 * x8 + im0 * lat0
+            k9 = a9_1 * x1 + a9_3 * x3 + a9_7 * x7 + a9_9 * x9 + ii0 * yaw0
+            k10 = a10_0 * x0 + a10_1 * x1 + a10_4 * x4 + a10_6 * x6 + a10_7 * x7 + a10_10 * x10 + im1 * lat1
+            k11 = a11_1 * x1 + a11_5 * x5 + a11_7 * x7 + a11_11 * x11 + ii1 * yaw1
+            acc[0, l] += 2.0 * k0
+            acc[1, l] += 2.0 * k1
+            acc[2, l] += 2.0 * k2
+            acc[3, l] += 2.0 * k3
+            acc[4, l] += 2.0 * k4
+            acc[5, l] += 2.0 * k5
+            acc[6, l] += 2.0 * k6
+            acc[7, l] += 2.0 * k7
+            acc[8, l] += 2.0 * k8
+            acc[9, l] += 2.0 * k9
+            acc[10, l] += 2.0 * k10
+            acc[11, l] += 2.0 * k11
+            st[0, l] = xs[0, l] + h * k0
+            st[1, l] = xs[1, l] + h * k1
+            st[2, l] = xs[2, l] + h * k2
+            st[3, l] = xs[3, l] + h * k3
+            st[4, l] = xs[4, l] + h * k4
+            st[5, l] = xs[5, l] + h * k5
+            st[6, l] = xs[6, l] + h * k6
+            st[7, l] = xs[7, l] + h * k7
+            st[8, l] = xs[8, l] + h * k8
+            st[9, l] = xs[9, l] + h * k9
+            st[10, l] = xs[10, l] + h * k10
+            st[11, l] = xs[11, l] + h * k11
+            dd[0, l] = st[2, l] - u1[0, l]; dd[1, l] = st[4, l] - u1[1, l]
+        # stage 4: the table at every wheelset's d, then the forces and the update
+        _table_rows(dd, tab, tab_d0, tab_inv_h, top, kmax, tb)
+        for l in range(LANES):
+            x0 = st[0, l]; x1 = st[1, l]; x2 = st[2, l]; x3 = st[3, l]; x4 = st[4, l]; x5 = st[5, l]; x6 = st[6, l]; x7 = st[7, l]; x8 = st[8, l]; x9 = st[9, l]; x10 = st[10, l]; x11 = st[11, l]
+            cdr0 = tb[0, l]; cdt0 = tb[1, l]; csl0 = tb[2, l]; csr0 = tb[3, l]
+            cxy0 = x8 * iv - x3
+            cxx0 = e0 * x9 * iv + cdr0 * ir0
+            csy0 = cxy0 * csl0; ccy0 = cxy0 * csr0
+            cUl0 = us0 * math.sqrt(cxx0 * cxx0 + csy0 * csy0)
+            cUr0 = us0 * math.sqrt(cxx0 * cxx0 + ccy0 * ccy0)
+            chs0 = 2.0
+            lat0 = -f0 * cxy0 * chs0 + q0 * cdt0
+            yaw0 = -e0 * f0 * cxx0 * chs0
+            cdr1 = tb[4, l]; cdt1 = tb[5, l]; csl1 = tb[6, l]; csr1 = tb[7, l]
+            cxy1 = x10 * iv - x5
+            cxx1 = e1 * x11 * iv + cdr1 * ir1
+            csy1 = cxy1 * csl1; ccy1 = cxy1 * csr1
+            cUl1 = us1 * math.sqrt(cxx1 * cxx1 + csy1 * csy1)
+            cUr1 = us1 * math.sqrt(cxx1 * cxx1 + ccy1 * ccy1)
+            chs1 = 2.0
+            lat1 = -f1 * cxy1 * chs1 + q1 * cdt1
+            yaw1 = -e1 * f1 * cxx1 * chs1
+            k0 = a0_6 * x6
+            k1 = a1_7 * x7
+            k2 = a2_8 * x8
+            k3 = a3_9 * x9
+            k4 = a4_10 * x10
+            k5 = a5_11 * x11
+            k6 = a6_0 * x0 + a6_2 * x2 + a6_4 * x4 + a6_6 * x6 + a6_8 * x8 + a6_10 * x10
+            k7 = a7_1 * x1 + a7_2 * x2 + a7_3 * x3 + a7_4 * x4 + a7_5 * x5 + a7_7 * x7 + a7_8 * x8 + a7_9 * x9 + a7_10 * x10 + a7_11 * x11
+            k8 = a8_0 * x0 + a8_1 * x1 + a8_2 * x2 + a8_6 * x6 + a8_7 * x7 + a8_8 * x8 + im0 * lat0
+            k9 = a9_1 * x1 + a9_3 * x3 + a9_7 * x7 + a9_9 * x9 + ii0 * yaw0
+            k10 = a10_0 * x0 + a10_1 * x1 + a10_4 * x4 + a10_6 * x6 + a10_7 * x7 + a10_10 * x10 + im1 * lat1
+            k11 = a11_1 * x1 + a11_5 * x5 + a11_7 * x7 + a11_11 * x11 + ii1 * yaw1
+            xs[0, l] += h6 * (acc[0, l] + k0)
+            xs[1, l] += h6 * (acc[1, l] + k1)
+            xs[2, l] += h6 * (acc[2, l] + k2)
+            xs[3, l] += h6 * (acc[3, l] + k3)
+            xs[4, l] += h6 * (acc[4, l] + k4)
+            xs[5, l] += h6 * (acc[5, l] + k5)
+            xs[6, l] += h6 * (acc[6, l] + k6)
+            xs[7, l] += h6 * (acc[7, l] + k7)
+            xs[8, l] += h6 * (acc[8, l] + k8)
+            xs[9, l] += h6 * (acc[9, l] + k9)
+            xs[10, l] += h6 * (acc[10, l] + k10)
+            xs[11, l] += h6 * (acc[11, l] + k11)
+    if want_vmax:
+        for l in range(LANES):
+            vmax[0, l0 + l] = vm0[l]; vmax[1, l0 + l] = vm1[l]
+    for i in range(12):
+        for l in range(LANES):
+            x[i, l0 + l] = xs[i, l]
+    for i in range(ny):
+        for l in range(LANES):
+            sumsq[i, l0 + l] = sq[i, l]
+
+
+@njit(**_PJIT)
+def vx_table_rk4_linear_y32_bogie(x, eta, offs, n_steps, a, cw, k_a, k_s, r, dt, out, states, sumsq, vmax, want_out, want_states, want_vmax, inv_v, tab, tab_d0, tab_inv_h):
+    """Classical RK4 steps of a vehicle of 12 states and 2 wheelsets, the contact table on every
+    wheelset, creep law 'linear' (TABLE_STRUCTURES['y32_bogie']): the lines of
+    :func:`simulator.engine._generic_kernels.nonlinear_rk4_chunk` on its table's path, on the
+    structural non-zeros of the suspension's first-order matrix ``a``; ``tab`` (n, 8) the table's
+    four columns (TABLE_COLUMNS) at its nodes and their forward differences. Outputs y = r z."""
+    for blk in prange(x.shape[1] // LANES):
+        _vx_table_rk4_linear_y32_bogie_block(np.int64(blk), x, eta, offs, n_steps, a, cw, k_a, k_s, r, dt, out, states, sumsq, vmax, want_out, want_states, want_vmax, inv_v, tab, tab_d0, tab_inv_h)
+
+
+@njit(**_JIT)
+def _vx_table_rk4_vj_y32_bogie_block(blk, x, eta, offs, n_steps, a, cw, k_a, k_s, r, dt, out, states, sumsq, vmax, want_out, want_states, want_vmax, inv_v, tab, tab_d0, tab_inv_h):
+    """One block of LANES lanes of :func:`vx_table_rk4_vj_y32_bogie`."""
+    l0 = blk * LANES
+    ny = sumsq.shape[0]
+    xs = np.empty((12, LANES))
+    st = np.empty((12, LANES))
+    acc = np.empty((12, LANES))
+    zs = np.empty((28, LANES))
+    u0 = np.empty((2, LANES))
+    uh = np.empty((2, LANES))
+    u1 = np.empty((2, LANES))
+    dd = np.empty((2, LANES))
+    tb = np.empty((8, LANES))
+    y = np.empty(LANES)
+    sq = np.empty((ny, LANES))
+    for i in range(12):
+        for l in range(LANES):
+            xs[i, l] = x[i, l0 + l]
+    for i in range(ny):
+        for l in range(LANES):
+            sq[i, l] = sumsq[i, l0 + l]
+    vm0 = np.zeros(LANES)
+    vm1 = np.zeros(LANES)
+    if want_vmax:
+        for l in range(LANES):
+            vm0[l] = vmax[0, l0 + l]; vm1[l] = vmax[1, l0 + l]
+    a0_6 = a[0, 6]
+    a1_7 = a[1, 7]
+    a2_8 = a[2, 8]
+    a3_9 = a[3, 9]
+    a4_10 = a[4, 10]
+    a5_11 = a[5, 11]
+    a6_0 = a[6, 0]; a6_2 = a[6, 2]; a6_4 = a[6, 4]; a6_6 = a[6, 6]; a6_8 = a[6, 8]; a6_10 = a[6, 10]
+    a7_1 = a[7, 1]; a7_2 = a[7, 2]; a7_3 = a[7, 3]; a7_4 = a[7, 4]; a7_5 = a[7, 5]; a7_7 = a[7, 7]; a7_8 = a[7, 8]; a7_9 = a[7, 9]; a7_10 = a[7, 10]; a7_11 = a[7, 11]
+    a8_0 = a[8, 0]; a8_1 = a[8, 1]; a8_2 = a[8, 2]; a8_6 = a[8, 6]; a8_7 = a[8, 7]; a8_8 = a[8, 8]
+    a9_1 = a[9, 1]; a9_3 = a[9, 3]; a9_7 = a[9, 7]; a9_9 = a[9, 9]
+    a10_0 = a[10, 0]; a10_1 = a[10, 1]; a10_4 = a[10, 4]; a10_6 = a[10, 6]; a10_7 = a[10, 7]; a10_10 = a[10, 10]
+    a11_1 = a[11, 1]; a11_5 = a[11, 5]; a11_7 = a[11, 7]; a11_11 = a[11, 11]
+    f0 = cw[0, 0]; e0 = cw[0, 1]; us0 = cw[0, 3]; im0 = cw[0, 6]; ii0 = cw[0, 7]; q0 = cw[0, 8]; ir0 = cw[0, 9]
+    f1 = cw[1, 0]; e1 = cw[1, 1]; us1 = cw[1, 3]; im1 = cw[1, 6]; ii1 = cw[1, 7]; q1 = cw[1, 8]; ir1 = cw[1, 9]
+    iv = inv_v
+    top = tab.shape[0] - 1.0; kmax = tab.shape[0] - 2
+    h = dt; h2 = 0.5 * dt; h6 = dt / 6.0
+    for k in range(n_steps):
+        _read_inputs(u0, eta, offs, 2 * k, l0)
+        _read_inputs(uh, eta, offs, 2 * k + 1, l0)
+        _read_inputs(u1, eta, offs, 2 * k + 2, l0)
+        if want_states:
+            for i in range(12):
+                for l in range(LANES):
+                    states[k, i, l0 + l] = xs[i, l]
+        if want_vmax:
+            for l in range(LANES):
+                dv = abs(xs[2, l] - u0[0, l])
+                vm0[l] = dv if dv > vm0[l] else vm0[l]
+                dv = abs(xs[8, l] * inv_v - xs[3, l])
+                vm1[l] = dv if dv > vm1[l] else vm1[l]
+                dv = abs(xs[4, l] - u0[1, l])
+                vm0[l] = dv if dv > vm0[l] else vm0[l]
+                dv = abs(xs[10, l] * inv_v - xs[5, l])
+                vm1[l] = dv if dv > vm1[l] else vm1[l]
+        for l in range(LANES):
+            dd[0, l] = xs[2, l] - u0[0, l]; dd[1, l] = xs[4, l] - u0[1, l]
+        # stage 1: the table at every wheelset's d, then the forces and the update
+        _table_rows(dd, tab, tab_d0, tab_inv_h, top, kmax, tb)
+        for l in range(LANES):
+            x0 = xs[0, l]; x1 = xs[1, l]; x2 = xs[2, l]; x3 = xs[3, l]; x4 = xs[4, l]; x5 = xs[5, l]; x6 = xs[6, l]; x7 = xs[7, l]; x8 = xs[8, l]; x9 = xs[9, l]; x10 = xs[10, l]; x11 = xs[11, l]
+            cdr0 = tb[0, l]; cdt0 = tb[1, l]; csl0 = tb[2, l]; csr0 = tb[3, l]
+            cxy0 = x8 * iv - x3
+            cxx0 = e0 * x9 * iv + cdr0 * ir0
+            csy0 = cxy0 * csl0; ccy0 = cxy0 * csr0
+            cUl0 = us0 * math.sqrt(cxx0 * cxx0 + csy0 * csy0)
+            cUr0 = us0 * math.sqrt(cxx0 * cxx0 + ccy0 * ccy0)
+            ccl0 = cUl0 < 3.0 * csl0
+            cNl0 = csl0 * csl0 - cUl0 * csl0 * THIRD + cUl0 * cUl0 * NINTH_THIRD if ccl0 else csl0
+            cDl0 = csl0 * csl0 if ccl0 else cUl0
+            ccr0 = cUr0 < 3.0 * csr0
+            cNr0 = csr0 * csr0 - cUr0 * csr0 * THIRD + cUr0 * cUr0 * NINTH_THIRD if ccr0 else csr0
+            cDr0 = csr0 * csr0 if ccr0 else cUr0
+            chs0 = (cNl0 * cDr0 + cNr0 * cDl0) / (cDl0 * cDr0)
+            lat0 = -f0 * cxy0 * chs0 + q0 * cdt0
+            yaw0 = -e0 * f0 * cxx0 * chs0
+            cdr1 = tb[4, l]; cdt1 = tb[5, l]; csl1 = tb[6, l]; csr1 = tb[7, l]
+            cxy1 = x10 * iv - x5
+            cxx1 = e1 * x11 * iv + cdr1 * ir1
+            csy1 = cxy1 * csl1; ccy1 = cxy1 * csr1
+            cUl1 = us1 * math.sqrt(cxx1 * cxx1 + csy1 * csy1)
+            cUr1 = us1 * math.sqrt(cxx1 * cxx1 + ccy1 * ccy1)
+            ccl1 = cUl1 < 3.0 * csl1
+            cNl1 = csl1 * csl1 - cUl1 * csl1 * THIRD + cUl1 * cUl1 * NINTH_THIRD if ccl1 else csl1
+            cDl1 = csl1 * csl1 if ccl1 else cUl1
+            ccr1 = cUr1 < 3.0 * csr1
+            cNr1 = csr1 * csr1 - cUr1 * csr1 * THIRD + cUr1 * cUr1 * NINTH_THIRD if ccr1 else csr1
+            cDr1 = csr1 * csr1 if ccr1 else cUr1
+            chs1 = (cNl1 * cDr1 + cNr1 * cDl1) / (cDl1 * cDr1)
+            lat1 = -f1 * cxy1 * chs1 + q1 * cdt1
+            yaw1 = -e1 * f1 * cxx1 * chs1
+            k0 = a0_6 * x6
+            k1 = a1_7 * x7
+            k2 = a2_8 * x8
+            k3 = a3_9 * x9
+            k4 = a4_10 * x10
+            k5 = a5_11 * x11
+            k6 = a6_0 * x0 + a6_2 * x2 + a6_4 * x4 + a6_6 * x6 + a6_8 * x8 + a6_10 * x10
+            k7 = a7_1 * x1 + a7_2 * x2 + a7_3 * x3 + a7_4 * x4 + a7_5 * x5 + a7_7 * x7 + a7_8 * x8 + a7_9 * x9 + a7_10 * x10 + a7_11 * x11
+            k8 = a8_0 * x0 + a8_1 * x1 + a8_2 * x2 + a8_6 * x6 + a8_7 * x7 + a8_8 * x8 + im0 * lat0
+            k9 = a9_1 * x1 + a9_3 * x3 + a9_7 * x7 + a9_9 * x9 + ii0 * yaw0
+            k10 = a10_0 * x0 + a10_1 * x1 + a10_4 * x4 + a10_6 * x6 + a10_7 * x7 + a10_10 * x10 + im1 * lat1
+            k11 = a11_1 * x1 + a11_5 * x5 + a11_7 * x7 + a11_11 * x11 + ii1 * yaw1
+            zs[0, l] = x0
+            zs[1, l] = x1
+            zs[2, l] = x2
+            zs[3, l] = x3
+            zs[4, l] = x4
+            zs[5, l] = x5
+            zs[6, l] = x6
+            zs[7, l] = x7
+            zs[8, l] = x8
+            zs[9, l] = x9
+            zs[10, l] = x10
+            zs[11, l] = x11
+            zs[12, l] = u0[0, l]
+            zs[13, l] = u0[1, l]
+            zs[14, l] = k0
+            zs[15, l] = k1
+            zs[16, l] = k2
+            zs[17, l] = k3
+            zs[18, l] = k4
+            zs[19, l] = k5
+            zs[20, l] = k6
+            zs[21, l] = k7
+            zs[22, l] = k8
+            zs[23, l] = k9
+            zs[24, l] = k10
+            zs[25, l] = k11
+            zs[26, l] = lat0
+            zs[27, l] = lat1
+            acc[0, l] = k0
+            acc[1, l] = k1
+            acc[2, l] = k2
+            acc[3, l] = k3
+            acc[4, l] = k4
+            acc[5, l] = k5
+            acc[6, l] = k6
+            acc[7, l] = k7
+            acc[8, l] = k8
+            acc[9, l] = k9
+            acc[10, l] = k10
+            acc[11, l] = k11
+            st[0, l] = x0 + h2 * k0
+            st[1, l] = x1 + h2 * k1
+            st[2, l] = x2 + h2 * k2
+            st[3, l] = x3 + h2 * k3
+            st[4, l] = x4 + h2 * k4
+            st[5, l] = x5 + h2 * k5
+            st[6, l] = x6 + h2 * k6
+            st[7, l] = x7 + h2 * k7
+            st[8, l] = x8 + h2 * k8
+            st[9, l] = x9 + h2 * k9
+            st[10, l] = x10 + h2 * k10
+            st[11, l] = x11 + h2 * k11
+            dd[0, l] = st[2, l] - uh[0, l]; dd[1, l] = st[4, l] - uh[1, l]
+        for i in range(ny):
+            for l in range(LANES):
+                y[l] = 0.0
+            for j in range(28):
+                c = r[i, j]
+                if c != 0.0:
+                    for l in range(LANES):
+                        y[l] += c * zs[j, l]
+            for l in range(LANES):
+                sq[i, l] += y[l] * y[l]
+            if want_out:
+                for l in range(LANES):
+                    out[k, i, l0 + l] = y[l]
+        # stage 2: the table at every wheelset's d, then the forces and the update
+        _table_rows(dd, tab, tab_d0, tab_inv_h, top, kmax, tb)
+        for l in range(LANES):
+            x0 = st[0, l]; x1 = st[1, l]; x2 = st[2, l]; x3 = st[3, l]; x4 = st[4, l]; x5 = st[5, l]; x6 = st[6, l]; x7 = st[7, l]; x8 = st[8, l]; x9 = st[9, l]; x10 = st[10, l]; x11 = st[11, l]
+            cdr0 = tb[0, l]; cdt0 = tb[1, l]; csl0 = tb[2, l]; csr0 = tb[3, l]
+            cxy0 = x8 * iv - x3
+            cxx0 = e0 * x9 * iv + cdr0 * ir0
+            csy0 = cxy0 * csl0; ccy0 = cxy0 * csr0
+            cUl0 = us0 * math.sqrt(cxx0 * cxx0 + csy0 * csy0)
+            cUr0 = us0 * math.sqrt(cxx0 * cxx0 + ccy0 * ccy0)
+            ccl0 = cUl0 < 3.0 * csl0
+            cNl0 = csl0 * csl0 - cUl0 * csl0 * THIRD + cUl0 * cUl0 * NINTH_THIRD if ccl0 else csl0
+            cDl0 = csl0 * csl0 if ccl0 else cUl0
+            ccr0 = cUr0 < 3.0 * csr0
+            cNr0 = csr0 * csr0 - cUr0 * csr0 * THIRD + cUr0 * cUr0 * NINTH_THIRD if ccr0 else csr0
+            cDr0 = csr0 * csr0 if ccr0 else cUr0
+            chs0 = (cNl0 * cDr0 + cNr0 * cDl0) / (cDl0 * cDr0)
+            lat0 = -f0 * cxy0 * chs0 + q0 * cdt0
+            yaw0 = -e0 * f0 * cxx0 * chs0
+            cdr1 = tb[4, l]; cdt1 = tb[5, l]; csl1 = tb[6, l]; csr1 = tb[7, l]
+            cxy1 = x10 * iv - x5
+            cxx1 = e1 * x11 * iv + cdr1 * ir1
+            csy1 = cxy1 * csl1; ccy1 = cxy1 * csr1
+            cUl1 = us1 * math.sqrt(cxx1 * cxx1 + csy1 * csy1)
+            cUr1 = us1 * math.sqrt(cxx1 * cxx1 + ccy1 * ccy1)
+            ccl1 = cUl1 < 3.0 * csl1
+            cNl1 = csl1 * csl1 - cUl1 * csl1 * THIRD + cUl1 * cUl1 * NINTH_THIRD if ccl1 else csl1
+            cDl1 = csl1 * csl1 if ccl1 else cUl1
+            ccr1 = cUr1 < 3.0 * csr1
+            cNr1 = csr1 * csr1 - cUr1 * csr1 * THIRD + cUr1 * cUr1 * NINTH_THIRD if ccr1 else csr1
+            cDr1 = csr1 * csr1 if ccr1 else cUr1
+            chs1 = (cNl1 * cDr1 + cNr1 * cDl1) / (cDl1 * cDr1)
+            lat1 = -f1 * cxy1 * chs1 + q1 * cdt1
+            yaw1 = -e1 * f1 * cxx1 * chs1
+            k0 = a0_6 * x6
+            k1 = a1_7 * x7
+            k2 = a2_8 * x8
+            k3 = a3_9 * x9
+            k4 = a4_10 * x10
+            k5 = a5_11 * x11
+            k6 = a6_0 * x0 + a6_2 * x2 + a6_4 * x4 + a6_6 * x6 + a6_8 * x8 + a6_10 * x10
+            k7 = a7_1 * x1 + a7_2 * x2 + a7_3 * x3 + a7_4 * x4 + a7_5 * x5 + a7_7 * x7 + a7_8 * x8 + a7_9 * x9 + a7_10 * x10 + a7_11 * x11
+            k8 = a8_0 * x0 + a8_1 * x1 + a8_2 * x2 + a8_6 * x6 + a8_7 * x7 + a8_8 * x8 + im0 * lat0
+            k9 = a9_1 * x1 + a9_3 * x3 + a9_7 * x7 + a9_9 * x9 + ii0 * yaw0
+            k10 = a10_0 * x0 + a10_1 * x1 + a10_4 * x4 + a10_6 * x6 + a10_7 * x7 + a10_10 * x10 + im1 * lat1
+            k11 = a11_1 * x1 + a11_5 * x5 + a11_7 * x7 + a11_11 * x11 + ii1 * yaw1
+            acc[0, l] += 2.0 * k0
+            acc[1, l] += 2.0 * k1
+            acc[2, l] += 2.0 * k2
+            acc[3, l] += 2.0 * k3
+            acc[4, l] += 2.0 * k4
+            acc[5, l] += 2.0 * k5
+            acc[6, l] += 2.0 * k6
+            acc[7, l] += 2.0 * k7
+            acc[8, l] += 2.0 * k8
+            acc[9, l] += 2.0 * k9
+            acc[10, l] += 2.0 * k10
+            acc[11, l] += 2.0 * k11
+            st[0, l] = xs[0, l] + h2 * k0
+            st[1, l] = xs[1, l] + h2 * k1
+            st[2, l] = xs[2, l] + h2 * k2
+            st[3, l] = xs[3, l] + h2 * k3
+            st[4, l] = xs[4, l] + h2 * k4
+            st[5, l] = xs[5, l] + h2 * k5
+            st[6, l] = xs[6, l] + h2 * k6
+            st[7, l] = xs[7, l] + h2 * k7
+            st[8, l] = xs[8, l] + h2 * k8
+            st[9, l] = xs[9, l] + h2 * k9
+            st[10, l] = xs[10, l] + h2 * k10
+            st[11, l] = xs[11, l] + h2 * k11
+            dd[0, l] = st[2, l] - uh[0, l]; dd[1, l] = st[4, l] - uh[1, l]
+        # stage 3: the table at every wheelset's d, then the forces and the update
+        _table_rows(dd, tab, tab_d0, tab_inv_h, top, kmax, tb)
+        for l in range(LANES):
+            x0 = st[0, l]; x1 = st[1, l]; x2 = st[2, l]; x3 = st[3, l]; x4 = st[4, l]; x5 = st[5, l]; x6 = st[6, l]; x7 = st[7, l]; x8 = st[8, l]; x9 = st[9, l]; x10 = st[10, l]; x11 = st[11, l]
+            cdr0 = tb[0, l]; cdt0 = tb[1, l]; csl0 = tb[2, l]; csr0 = tb[3, l]
+            cxy0 = x8 * iv - x3
+            cxx0 = e0 * x9 * iv + cdr0 * ir0
+            csy0 = cxy0 * csl0; ccy0 = cxy0 * csr0
+            cUl0 = us0 * math.sqrt(cxx0 * cxx0 + csy0 * csy0)
+            cUr0 = us0 * math.sqrt(cxx0 * cxx0 + ccy0 * ccy0)
+            ccl0 = cUl0 < 3.0 * csl0
+            cNl0 = csl0 * csl0 - cUl0 * csl0 * THIRD + cUl0 * cUl0 * NINTH_THIRD if ccl0 else csl0
+            cDl0 = csl0 * csl0 if ccl0 else cUl0
+            ccr0 = cUr0 < 3.0 * csr0
+            cNr0 = csr0 * csr0 - cUr0 * csr0 * THIRD + cUr0 * cUr0 * NINTH_THIRD if ccr0 else csr0
+            cDr0 = csr0 * csr0 if ccr0 else cUr0
+            chs0 = (cNl0 * cDr0 + cNr0 * cDl0) / (cDl0 * cDr0)
+            lat0 = -f0 * cxy0 * chs0 + q0 * cdt0
+            yaw0 = -e0 * f0 * cxx0 * chs0
+            cdr1 = tb[4, l]; cdt1 = tb[5, l]; csl1 = tb[6, l]; csr1 = tb[7, l]
+            cxy1 = x10 * iv - x5
+            cxx1 = e1 * x11 * iv + cdr1 * ir1
+            csy1 = cxy1 * csl1; ccy1 = cxy1 * csr1
+            cUl1 = us1 * math.sqrt(cxx1 * cxx1 + csy1 * csy1)
+            cUr1 = us1 * math.sqrt(cxx1 * cxx1 + ccy1 * ccy1)
+            ccl1 = cUl1 < 3.0 * csl1
+            cNl1 = csl1 * csl1 - cUl1 * csl1 * THIRD + cUl1 * cUl1 * NINTH_THIRD if ccl1 else csl1
+            cDl1 = csl1 * csl1 if ccl1 else cUl1
+            ccr1 = cUr1 < 3.0 * csr1
+            cNr1 = csr1 * csr1 - cUr1 * csr1 * THIRD + cUr1 * cUr1 * NINTH_THIRD if ccr1 else csr1
+            cDr1 = csr1 * csr1 if ccr1 else cUr1
+            chs1 = (cNl1 * cDr1 + cNr1 * cDl1) / (cDl1 * cDr1)
+            lat1 = -f1 * cxy1 * chs1 + q1 * cdt1
+            yaw1 = -e1 * f1 * cxx1 * chs1
+            k0 = a0_6 * x6
+            k1 = a1_7 * x7
+            k2 = a2_8 * x8
+            k3 = a3_9 * x9
+            k4 = a4_10 * x10
+            k5 = a5_11 * x11
+            k6 = a6_0 * x0 + a6_2 * x2 + a6_4 * x4 + a6_6 * x6 + a6_8 * x8 + a6_10 * x10
+            k7 = a7_1 * x1 + a7_2 * x2 + a7_3 * x3 + a7_4 * x4 + a7_5 * x5 + a7_7 * x7 + a7_8 * x8 + a7_9 * x9 + a7_10 * x10 + a7_11 * x11
+            k8 = a8_0 * x0 + a8_1 * x1 + a8_2 * x2 + a8_6 * x6 + a8_7 * x7 + a8_8 * x8 + im0 * lat0
+            k9 = a9_1 * x1 + a9_3 * x3 + a9_7 * x7 + a9_9 * x9 + ii0 * yaw0
+            k10 = a10_0 * x0 + a10_1 * x1 + a10_4 * x4 + a10_6 * x6 + a10_7 * x7 + a10_10 * x10 + im1 * lat1
+            k11 = a11_1 * x1 + a11_5 * x5 + a11_7 * x7 + a11_11 * x11 + ii1 * yaw1
+            acc[0, l] += 2.0 * k0
+            acc[1, l] += 2.0 * k1
+            acc[2, l] += 2.0 * k2
+            acc[3, l] += 2.0 * k3
+            acc[4, l] += 2.0 * k4
+            acc[5, l] += 2.0 * k5
+            acc[6, l] += 2.0 * k6
+            acc[7, l] += 2.0 * k7
+            acc[8, l] += 2.0 * k8
+            acc[9, l] += 2.0 * k9
+            acc[10, l] += 2.0 * k10
+            acc[11, l] += 2.0 * k11
+            st[0, l] = xs[0, l] + h * k0
+            st[1, l] = xs[1, l] + h * k1
+            st[2, l] = xs[2, l] + h * k2
+            st[3, l] = xs[3, l] + h * k3
+            st[4, l] = xs[4, l] + h * k4
+            st[5, l] = xs[5, l] + h * k5
+            st[6, l] = xs[6, l] + h * k6
+            st[7, l] = xs[7, l] + h * k7
+            st[8, l] = xs[8, l] + h * k8
+            st[9, l] = xs[9, l] + h * k9
+            st[10, l] = xs[10, l] + h * k10
+            st[11, l] = xs[11, l] + h * k11
+            dd[0, l] = st[2, l] - u1[0, l]; dd[1, l] = st[4, l] - u1[1, l]
+        # stage 4: the table at every wheelset's d, then the forces and the update
+        _table_rows(dd, tab, tab_d0, tab_inv_h, top, kmax, tb)
+        for l in range(LANES):
+            x0 = st[0, l]; x1 = st[1, l]; x2 = st[2, l]; x3 = st[3, l]; x4 = st[4, l]; x5 = st[5, l]; x6 = st[6, l]; x7 = st[7, l]; x8 = st[8, l]; x9 = st[9, l]; x10 = st[10, l]; x11 = st[11, l]
+            cdr0 = tb[0, l]; cdt0 = tb[1, l]; csl0 = tb[2, l]; csr0 = tb[3, l]
+            cxy0 = x8 * iv - x3
+            cxx0 = e0 * x9 * iv + cdr0 * ir0
+            csy0 = cxy0 * csl0; ccy0 = cxy0 * csr0
+            cUl0 = us0 * math.sqrt(cxx0 * cxx0 + csy0 * csy0)
+            cUr0 = us0 * math.sqrt(cxx0 * cxx0 + ccy0 * ccy0)
+            ccl0 = cUl0 < 3.0 * csl0
+            cNl0 = csl0 * csl0 - cUl0 * csl0 * THIRD + cUl0 * cUl0 * NINTH_THIRD if ccl0 else csl0
+            cDl0 = csl0 * csl0 if ccl0 else cUl0
+            ccr0 = cUr0 < 3.0 * csr0
+            cNr0 = csr0 * csr0 - cUr0 * csr0 * THIRD + cUr0 * cUr0 * NINTH_THIRD if ccr0 else csr0
+            cDr0 = csr0 * csr0 if ccr0 else cUr0
+            chs0 = (cNl0 * cDr0 + cNr0 * cDl0) / (cDl0 * cDr0)
+            lat0 = -f0 * cxy0 * chs0 + q0 * cdt0
+            yaw0 = -e0 * f0 * cxx0 * chs0
+            cdr1 = tb[4, l]; cdt1 = tb[5, l]; csl1 = tb[6, l]; csr1 = tb[7, l]
+            cxy1 = x10 * iv - x5
+            cxx1 = e1 * x11 * iv + cdr1 * ir1
+            csy1 = cxy1 * csl1; ccy1 = cxy1 * csr1
+            cUl1 = us1 * math.sqrt(cxx1 * cxx1 + csy1 * csy1)
+            cUr1 = us1 * math.sqrt(cxx1 * cxx1 + ccy1 * ccy1)
+            ccl1 = cUl1 < 3.0 * csl1
+            cNl1 = csl1 * csl1 - cUl1 * csl1 * THIRD + cUl1 * cUl1 * NINTH_THIRD if ccl1 else csl1
+            cDl1 = csl1 * csl1 if ccl1 else cUl1
+            ccr1 = cUr1 < 3.0 * csr1
+            cNr1 = csr1 * csr1 - cUr1 * csr1 * THIRD + cUr1 * cUr1 * NINTH_THIRD if ccr1 else csr1
+            cDr1 = csr1 * csr1 if ccr1 else cUr1
+            chs1 = (cNl1 * cDr1 + cNr1 * cDl1) / (cDl1 * cDr1)
+            lat1 = -f1 * cxy1 * chs1 + q1 * cdt1
+            yaw1 = -e1 * f1 * cxx1 * chs1
+            k0 = a0_6 * x6
+            k1 = a1_7 * x7
+            k2 = a2_8 * x8
+            k3 = a3_9 * x9
+            k4 = a4_10 * x10
+            k5 = a5_11 * x11
+            k6 = a6_0 * x0 + a6_2 * x2 + a6_4 * x4 + a6_6 * x6 + a6_8 * x8 + a6_10 * x10
+            k7 = a7_1 * x1 + a7_2 * x2 + a7_3 * x3 + a7_4 * x4 + a7_5 * x5 + a7_7 * x7 + a7_8 * x8 + a7_9 * x9 + a7_10 * x10 + a7_11 * x11
+            k8 = a8_0 * x0 + a8_1 * x1 + a8_2 * x2 + a8_6 * x6 + a8_7 * x7 + a8_8 * x8 + im0 * lat0
+            k9 = a9_1 * x1 + a9_3 * x3 + a9_7 * x7 + a9_9 * x9 + ii0 * yaw0
+            k10 = a10_0 * x0 + a10_1 * x1 + a10_4 * x4 + a10_6 * x6 + a10_7 * x7 + a10_10 * x10 + im1 * lat1
+            k11 = a11_1 * x1 + a11_5 * x5 + a11_7 * x7 + a11_11 * x11 + ii1 * yaw1
+            xs[0, l] += h6 * (acc[0, l] + k0)
+            xs[1, l] += h6 * (acc[1, l] + k1)
+            xs[2, l] += h6 * (acc[2, l] + k2)
+            xs[3, l] += h6 * (acc[3, l] + k3)
+            xs[4, l] += h6 * (acc[4, l] + k4)
+            xs[5, l] += h6 * (acc[5, l] + k5)
+            xs[6, l] += h6 * (acc[6, l] + k6)
+            xs[7, l] += h6 * (acc[7, l] + k7)
+            xs[8, l] += h6 * (acc[8, l] + k8)
+            xs[9, l] += h6 * (acc[9, l] + k9)
+            xs[10, l] += h6 * (acc[10, l] + k10)
+            xs[11, l] += h6 * (acc[11, l] + k11)
+    if want_vmax:
+        for l in range(LANES):
+            vmax[0, l0 + l] = vm0[l]; vmax[1, l0 + l] = vm1[l]
+    for i in range(12):
+        for l in range(LANES):
+            x[i, l0 + l] = xs[i, l]
+    for i in range(ny):
+        for l in range(LANES):
+            sumsq[i, l0 + l] = sq[i, l]
+
+
+@njit(**_PJIT)
+def vx_table_rk4_vj_y32_bogie(x, eta, offs, n_steps, a, cw, k_a, k_s, r, dt, out, states, sumsq, vmax, want_out, want_states, want_vmax, inv_v, tab, tab_d0, tab_inv_h):
+    """Classical RK4 steps of a vehicle of 12 states and 2 wheelsets, the contact table on every
+    wheelset, creep law 'vj' (TABLE_STRUCTURES['y32_bogie']): the lines of
+    :func:`simulator.engine._generic_kernels.nonlinear_rk4_chunk` on its table's path, on the
+    structural non-zeros of the suspension's first-order matrix ``a``; ``tab`` (n, 8) the table's
+    four columns (TABLE_COLUMNS) at its nodes and their forward differences. Outputs y = r z."""
+    for blk in prange(x.shape[1] // LANES):
+        _vx_table_rk4_vj_y32_bogie_block(np.int64(blk), x, eta, offs, n_steps, a, cw, k_a, k_s, r, dt, out, states, sumsq, vmax, want_out, want_states, want_vmax, inv_v, tab, tab_d0, tab_inv_h)
+
+
+@njit(**_JIT)
+def _vx_table_rk4_polach_y32_bogie_block(blk, x, eta, offs, n_steps, a, cw, k_a, k_s, r, dt, out, states, sumsq, vmax, want_out, want_states, want_vmax, inv_v, tab, tab_d0, tab_inv_h):
+    """One block of LANES lanes of :func:`vx_table_rk4_polach_y32_bogie`."""
+    l0 = blk * LANES
+    ny = sumsq.shape[0]
+    xs = np.empty((12, LANES))
+    st = np.empty((12, LANES))
+    acc = np.empty((12, LANES))
+    zs = np.empty((28, LANES))
+    u0 = np.empty((2, LANES))
+    uh = np.empty((2, LANES))
+    u1 = np.empty((2, LANES))
+    dd = np.empty((2, LANES))
+    tb = np.empty((8, LANES))
+    y = np.empty(LANES)
+    sq = np.empty((ny, LANES))
+    for i in range(12):
+        for l in range(LANES):
+            xs[i, l] = x[i, l0 + l]
+    for i in range(ny):
+        for l in range(LANES):
+            sq[i, l] = sumsq[i, l0 + l]
+    vm0 = np.zeros(LANES)
+    vm1 = np.zeros(LANES)
+    if want_vmax:
+        for l in range(LANES):
+            vm0[l] = vmax[0, l0 + l]; vm1[l] = vmax[1, l0 + l]
+    a0_6 = a[0, 6]
+    a1_7 = a[1, 7]
+    a2_8 = a[2, 8]
+    a3_9 = a[3, 9]
+    a4_10 = a[4, 10]
+    a5_11 = a[5, 11]
+    a6_0 = a[6, 0]; a6_2 = a[6, 2]; a6_4 = a[6, 4]; a6_6 = a[6, 6]; a6_8 = a[6, 8]; a6_10 = a[6, 10]
+    a7_1 = a[7, 1]; a7_2 = a[7, 2]; a7_3 = a[7, 3]; a7_4 = a[7, 4]; a7_5 = a[7, 5]; a7_7 = a[7, 7]; a7_8 = a[7, 8]; a7_9 = a[7, 9]; a7_10 = a[7, 10]; a7_11 = a[7, 11]
+    a8_0 = a[8, 0]; a8_1 = a[8, 1]; a8_2 = a[8, 2]; a8_6 = a[8, 6]; a8_7 = a[8, 7]; a8_8 = a[8, 8]
+    a9_1 = a[9, 1]; a9_3 = a[9, 3]; a9_7 = a[9, 7]; a9_9 = a[9, 9]
+    a10_0 = a[10, 0]; a10_1 = a[10, 1]; a10_4 = a[10, 4]; a10_6 = a[10, 6]; a10_7 = a[10, 7]; a10_10 = a[10, 10]
+    a11_1 = a[11, 1]; a11_5 = a[11, 5]; a11_7 = a[11, 7]; a11_11 = a[11, 11]
+    f0 = cw[0, 0]; e0 = cw[0, 1]; us0 = cw[0, 3]; im0 = cw[0, 6]; ii0 = cw[0, 7]; q0 = cw[0, 8]; ir0 = cw[0, 9]
+    f1 = cw[1, 0]; e1 = cw[1, 1]; us1 = cw[1, 3]; im1 = cw[1, 6]; ii1 = cw[1, 7]; q1 = cw[1, 8]; ir1 = cw[1, 9]
+    kza = QUARTER_PI * k_a; kzs = QUARTER_PI * k_s; hka = 0.5 * k_a; hks = 0.5 * k_s
+    iv = inv_v
+    top = tab.shape[0] - 1.0; kmax = tab.shape[0] - 2
+    h = dt; h2 = 0.5 * dt; h6 = dt / 6.0
+    for k in range(n_steps):
+        _read_inputs(u0, eta, offs, 2 * k, l0)
+        _read_inputs(uh, eta, offs, 2 * k + 1, l0)
+        _read_inputs(u1, eta, offs, 2 * k + 2, l0)
+        if want_states:
+            for i in range(12):
+                for l in range(LANES):
+                    states[k, i, l0 + l] = xs[i, l]
+        if want_vmax:
+            for l in range(LANES):
+                dv = abs(xs[2, l] - u0[0, l])
+                vm0[l] = dv if dv > vm0[l] else vm0[l]
+                dv = abs(xs[8, l] * inv_v - xs[3, l])
+                vm1[l] = dv if dv > vm1[l] else vm1[l]
+                dv = abs(xs[4, l] - u0[1, l])
+                vm0[l] = dv if dv > vm0[l] else vm0[l]
+                dv = abs(xs[10, l] * inv_v - xs[5, l])
+                vm1[l] = dv if dv > vm1[l] else vm1[l]
+        for l in range(LANES):
+            dd[0, l] = xs[2, l] - u0[0, l]; dd[1, l] = xs[4, l] - u0[1, l]
+        # stage 1: the table at every wheelset's d, then the forces and the update
+        _table_rows(dd, tab, tab_d0, tab_inv_h, top, kmax, tb)
+        for l in range(LANES):
+            x0 = xs[0, l]; x1 = xs[1, l]; x2 = xs[2, l]; x3 = xs[3, l]; x4 = xs[4, l]; x5 = xs[5, l]; x6 = xs[6, l]; x7 = xs[7, l]; x8 = xs[8, l]; x9 = xs[9, l]; x10 = xs[10, l]; x11 = xs[11, l]
+            cdr0 = tb[0, l]; cdt0 = tb[1, l]; csl0 = tb[2, l]; csr0 = tb[3, l]
+            cxy0 = x8 * iv - x3
+            cxx0 = e0 * x9 * iv + cdr0 * ir0
+            csy0 = cxy0 * csl0; ccy0 = cxy0 * csr0
+            cUl0 = us0 * math.sqrt(cxx0 * cxx0 + csy0 * csy0)
+            cUr0 = us0 * math.sqrt(cxx0 * cxx0 + ccy0 * ccy0)
+            cis0 = 1.0 / (csl0 * csr0)
+            cul0 = cUl0 * csr0 * cis0; cur0 = cUr0 * csl0 * cis0
+            cza_l0 = kza * cul0; czs_l0 = kzs * cul0
+            cbig_l0 = czs_l0 > T3P8; cmid_l0 = czs_l0 > TP8
+            cn_l0 = -1.0 if cbig_l0 else ((czs_l0 - 1.0) if cmid_l0 else czs_l0)
+            cd_l0 = czs_l0 if cbig_l0 else ((czs_l0 + 1.0) if cmid_l0 else 1.0)
+            cy0_l0 = PIO2 if cbig_l0 else (PIO4 if cmid_l0 else 0.0)
+            cn1_l0 = cn_l0 if cmid_l0 else 1.0; cz1_l0 = czs_l0 if cmid_l0 else 1.0
+            ct_l0 = cn_l0 * cn_l0; cs_l0 = cd_l0 * cd_l0
+            ct2_l0 = ct_l0 * ct_l0; cs2_l0 = cs_l0 * cs_l0
+            cpp_l0 = (ATAN_P0 * cs_l0 + ATAN_P1 * ct_l0) * cs2_l0 + (ATAN_P2 * cs_l0 + ATAN_P3 * ct_l0) * ct2_l0
+            cqq_l0 = ((cs_l0 + ATAN_Q1 * ct_l0) * cs2_l0 + (ATAN_Q2 * cs_l0 + ATAN_Q3 * ct_l0) * ct2_l0) * cs_l0
+            can_l0 = cy0_l0 * cd_l0 * cqq_l0 + cn1_l0 * (cqq_l0 + ct_l0 * cpp_l0)
+            cad_l0 = cd_l0 * cqq_l0 * cz1_l0
+            c1z_l0 = 1.0 + cza_l0 * cza_l0
+            cNl0 = hka * cad_l0 + hks * can_l0 * c1z_l0; cDl0 = c1z_l0 * cad_l0
+            cza_r0 = kza * cur0; czs_r0 = kzs * cur0
+            cbig_r0 = czs_r0 > T3P8; cmid_r0 = czs_r0 > TP8
+            cn_r0 = -1.0 if cbig_r0 else ((czs_r0 - 1.0) if cmid_r0 else czs_r0)
+            cd_r0 = czs_r0 if cbig_r0 else ((czs_r0 + 1.0) if cmid_r0 else 1.0)
+            cy0_r0 = PIO2 if cbig_r0 else (PIO4 if cmid_r0 else 0.0)
+            cn1_r0 = cn_r0 if cmid_r0 else 1.0; cz1_r0 = czs_r0 if cmid_r0 else 1.0
+            ct_r0 = cn_r0 * cn_r0; cs_r0 = cd_r0 * cd_r0
+            ct2_r0 = ct_r0 * ct_r0; cs2_r0 = cs_r0 * cs_r0
+            cpp_r0 = (ATAN_P0 * cs_r0 + ATAN_P1 * ct_r0) * cs2_r0 + (ATAN_P2 * cs_r0 + ATAN_P3 * ct_r0) * ct2_r0
+            cqq_r0 = ((cs_r0 + ATAN_Q1 * ct_r0) * cs2_r0 + (ATAN_Q2 * cs_r0 + ATAN_Q3 * ct_r0) * ct2_r0) * cs_r0
+            can_r0 = cy0_r0 * cd_r0 * cqq_r0 + cn1_r0 * (cqq_r0 + ct_r0 * cpp_r0)
+            cad_r0 = cd_r0 * cqq_r0 * cz1_r0
+            c1z_r0 = 1.0 + cza_r0 * cza_r0
+            cNr0 = hka * cad_r0 + hks * can_r0 * c1z_r0; cDr0 = c1z_r0 * cad_r0
+            chs0 = (cNl0 * cDr0 + cNr0 * cDl0) / (cDl0 * cDr0)
+            lat0 = -f0 * cxy0 * chs0 + q0 * cdt0
+            yaw0 = -e0 * f0 * cxx0 * chs0
+            cdr1 = tb[4, l]; cdt1 = tb[5, l]; csl1 = tb[6, l]; csr1 = tb[7, l]
+            cxy1 = x10 * iv - x5
+            cxx1 = e1 * x11 * iv + cdr1 * ir1
+            csy1 = cxy1 * csl1; ccy1 = cxy1 * csr1
+            cUl1 = us1 * math.sqrt(cxx1 * cxx1 + csy1 * csy1)
+            cUr1 = us1 * math.sqrt(cxx1 * cxx1 + ccy1 * ccy1)
+            cis1 = 1.0 / (csl1 * csr1)
+            cul1 = cUl1 * csr1 * cis1; cur1 = cUr1 * csl1 * cis1
+            cza_l1 = kza * cul1; czs_l1 = kzs * cul1
+            cbig_l1 = czs_l1 > T3P8; cmid_l1 = czs_l1 > TP8
+            cn_l1 = -1.0 if cbig_l1 else ((czs_l1 - 1.0) if cmid_l1 else czs_l1)
+            cd_l1 = czs_l1 if cbig_l1 else ((czs_l1 + 1.0) if cmid_l1 else 1.0)
+            cy0_l1 = PIO2 if cbig_l1 else (PIO4 if cmid_l1 else 0.0)
+            cn1_l1 = cn_l1 if cmid_l1 else 1.0; cz1_l1 = czs_l1 if cmid_l1 else 1.0
+            ct_l1 = cn_l1 * cn_l1; cs_l1 = cd_l1 * cd_l1
+            ct2_l1 = ct_l1 * ct_l1; cs2_l1 = cs_l1 * cs_l1
+            cpp_l1 = (ATAN_P0 * cs_l1 + ATAN_P1 * ct_l1) * cs2_l1 + (ATAN_P2 * cs_l1 + ATAN_P3 * ct_l1) * ct2_l1
+            cqq_l1 = ((cs_l1 + ATAN_Q1 * ct_l1) * cs2_l1 + (ATAN_Q2 * cs_l1 + ATAN_Q3 * ct_l1) * ct2_l1) * cs_l1
+            can_l1 = cy0_l1 * cd_l1 * cqq_l1 + cn1_l1 * (cqq_l1 + ct_l1 * cpp_l1)
+            cad_l1 = cd_l1 * cqq_l1 * cz1_l1
+            c1z_l1 = 1.0 + cza_l1 * cza_l1
+            cNl1 = hka * cad_l1 + hks * can_l1 * c1z_l1; cDl1 = c1z_l1 * cad_l1
+            cza_r1 = kza * cur1; czs_r1 = kzs * cur1
+            cbig_r1 = czs_r1 > T3P8; cmid_r1 = czs_r1 > TP8
+            cn_r1 = -1.0 if cbig_r1 else ((czs_r1 - 1.0) if cmid_r1 else czs_r1)
+            cd_r1 = czs_r1 if cbig_r1 else ((czs_r1 + 1.0) if cmid_r1 else 1.0)
+            cy0_r1 = PIO2 if cbig_r1 else (PIO4 if cmid_r1 else 0.0)
+            cn1_r1 = cn_r1 if cmid_r1 else 1.0; cz1_r1 = czs_r1 if cmid_r1 else 1.0
+            ct_r1 = cn_r1 * cn_r1; cs_r1 = cd_r1 * cd_r1
+            ct2_r1 = ct_r1 * ct_r1; cs2_r1 = cs_r1 * cs_r1
+            cpp_r1 = (ATAN_P0 * cs_r1 + ATAN_P1 * ct_r1) * cs2_r1 + (ATAN_P2 * cs_r1 + ATAN_P3 * ct_r1) * ct2_r1
+            cqq_r1 = ((cs_r1 + ATAN_Q1 * ct_r1) * cs2_r1 + (ATAN_Q2 * cs_r1 + ATAN_Q3 * ct_r1) * ct2_r1) * cs_r1
+            can_r1 = cy0_r1 * cd_r1 * cqq_r1 + cn1_r1 * (cqq_r1 + ct_r1 * cpp_r1)
+            cad_r1 = cd_r1 * cqq_r1 * cz1_r1
+            c1z_r1 = 1.0 + cza_r1 * cza_r1
+            cNr1 = hka * cad_r1 + hks * can_r1 * c1z_r1; cDr1 = c1z_r1 * cad_r1
+            chs1 = (cNl1 * cDr1 + cNr1 * cDl1) / (cDl1 * cDr1)
+            lat1 = -f1 * cxy1 * chs1 + q1 * cdt1
+            yaw1 = -e1 * f1 * cxx1 * chs1
+            k0 = a0_6 * x6
+            k1 = a1_7 * x7
+            k2 = a2_8 * x8
+            k3 = a3_9 * x9
+            k4 = a4_10 * x10
+            k5 = a5_11 * x11
+            k6 = a6_0 * x0 + a6_2 * x2 + a6_4 * x4 + a6_6 * x6 + a6_8 * x8 + a6_10 * x10
+            k7 = a7_1 * x1 + a7_2 * x2 + a7_3 * x3 + a7_4 * x4 + a7_5 * x5 + a7_7 * x7 + a7_8 * x8 + a7_9 * x9 + a7_10 * x10 + a7_11 * x11
+            k8 = a8_0 * x0 + a8_1 * x1 + a8_2 * x2 + a8_6 * x6 + a8_7 * x7 + a8_8 * x8 + im0 * lat0
+            k9 = a9_1 * x1 + a9_3 * x3 + a9_7 * x7 + a9_9 * x9 + ii0 * yaw0
+            k10 = a10_0 * x0 + a10_1 * x1 + a10_4 * x4 + a10_6 * x6 + a10_7 * x7 + a10_10 * x10 + im1 * lat1
+            k11 = a11_1 * x1 + a11_5 * x5 + a11_7 * x7 + a11_11 * x11 + ii1 * yaw1
+            zs[0, l] = x0
+            zs[1, l] = x1
+            zs[2, l] = x2
+            zs[3, l] = x3
+            zs[4, l] = x4
+            zs[5, l] = x5
+            zs[6, l] = x6
+            zs[7, l] = x7
+            zs[8, l] = x8
+            zs[9, l] = x9
+            zs[10, l] = x10
+            zs[11, l] = x11
+            zs[12, l] = u0[0, l]
+            zs[13, l] = u0[1, l]
+            zs[14, l] = k0
+            zs[15, l] = k1
+            zs[16, l] = k2
+            zs[17, l] = k3
+            zs[18, l] = k4
+            zs[19, l] = k5
+            zs[20, l] = k6
+            zs[21, l] = k7
+            zs[22, l] = k8
+            zs[23, l] = k9
+            zs[24, l] = k10
+            zs[25, l] = k11
+            zs[26, l] = lat0
+            zs[27, l] = lat1
+            acc[0, l] = k0
+            acc[1, l] = k1
+            acc[2, l] = k2
+            acc[3, l] = k3
+            acc[4, l] = k4
+            acc[5, l] = k5
+            acc[6, l] = k6
+            acc[7, l] = k7
+            acc[8, l] = k8
+            acc[9, l] = k9
+            acc[10, l] = k10
+            acc[11, l] = k11
+            st[0, l] = x0 + h2 * k0
+            st[1, l] = x1 + h2 * k1
+            st[2, l] = x2 + h2 * k2
+            st[3, l] = x3 + h2 * k3
+            st[4, l] = x4 + h2 * k4
+            st[5, l] = x5 + h2 * k5
+            st[6, l] = x6 + h2 * k6
+            st[7, l] = x7 + h2 * k7
+            st[8, l] = x8 + h2 * k8
+            st[9, l] = x9 + h2 * k9
+            st[10, l] = x10 + h2 * k10
+            st[11, l] = x11 + h2 * k11
+            dd[0, l] = st[2, l] - uh[0, l]; dd[1, l] = st[4, l] - uh[1, l]
+        for i in range(ny):
+            for l in range(LANES):
+                y[l] = 0.0
+            for j in range(28):
+                c = r[i, j]
+                if c != 0.0:
+                    for l in range(LANES):
+                        y[l] += c * zs[j, l]
+            for l in range(LANES):
+                sq[i, l] += y[l] * y[l]
+            if want_out:
+                for l in range(LANES):
+                    out[k, i, l0 + l] = y[l]
+        # stage 2: the table at every wheelset's d, then the forces and the update
+        _table_rows(dd, tab, tab_d0, tab_inv_h, top, kmax, tb)
+        for l in range(LANES):
+            x0 = st[0, l]; x1 = st[1, l]; x2 = st[2, l]; x3 = st[3, l]; x4 = st[4, l]; x5 = st[5, l]; x6 = st[6, l]; x7 = st[7, l]; x8 = st[8, l]; x9 = st[9, l]; x10 = st[10, l]; x11 = st[11, l]
+            cdr0 = tb[0, l]; cdt0 = tb[1, l]; csl0 = tb[2, l]; csr0 = tb[3, l]
+            cxy0 = x8 * iv - x3
+            cxx0 = e0 * x9 * iv + cdr0 * ir0
+            csy0 = cxy0 * csl0; ccy0 = cxy0 * csr0
+            cUl0 = us0 * math.sqrt(cxx0 * cxx0 + csy0 * csy0)
+            cUr0 = us0 * math.sqrt(cxx0 * cxx0 + ccy0 * ccy0)
+            cis0 = 1.0 / (csl0 * csr0)
+            cul0 = cUl0 * csr0 * cis0; cur0 = cUr0 * csl0 * cis0
+            cza_l0 = kza * cul0; czs_l0 = kzs * cul0
+            cbig_l0 = czs_l0 > T3P8; cmid_l0 = czs_l0 > TP8
+            cn_l0 = -1.0 if cbig_l0 else ((czs_l0 - 1.0) if cmid_l0 else czs_l0)
+            cd_l0 = czs_l0 if cbig_l0 else ((czs_l0 + 1.0) if cmid_l0 else 1.0)
+            cy0_l0 = PIO2 if cbig_l0 else (PIO4 if cmid_l0 else 0.0)
+            cn1_l0 = cn_l0 if cmid_l0 else 1.0; cz1_l0 = czs_l0 if cmid_l0 else 1.0
+            ct_l0 = cn_l0 * cn_l0; cs_l0 = cd_l0 * cd_l0
+            ct2_l0 = ct_l0 * ct_l0; cs2_l0 = cs_l0 * cs_l0
+            cpp_l0 = (ATAN_P0 * cs_l0 + ATAN_P1 * ct_l0) * cs2_l0 + (ATAN_P2 * cs_l0 + ATAN_P3 * ct_l0) * ct2_l0
+            cqq_l0 = ((cs_l0 + ATAN_Q1 * ct_l0) * cs2_l0 + (ATAN_Q2 * cs_l0 + ATAN_Q3 * ct_l0) * ct2_l0) * cs_l0
+            can_l0 = cy0_l0 * cd_l0 * cqq_l0 + cn1_l0 * (cqq_l0 + ct_l0 * cpp_l0)
+            cad_l0 = cd_l0 * cqq_l0 * cz1_l0
+            c1z_l0 = 1.0 + cza_l0 * cza_l0
+            cNl0 = hka * cad_l0 + hks * can_l0 * c1z_l0; cDl0 = c1z_l0 * cad_l0
+            cza_r0 = kza * cur0; czs_r0 = kzs * cur0
+            cbig_r0 = czs_r0 > T3P8; cmid_r0 = czs_r0 > TP8
+            cn_r0 = -1.0 if cbig_r0 else ((czs_r0 - 1.0) if cmid_r0 else czs_r0)
+            cd_r0 = czs_r0 if cbig_r0 else ((czs_r0 + 1.0) if cmid_r0 else 1.0)
+            cy0_r0 = PIO2 if cbig_r0 else (PIO4 if cmid_r0 else 0.0)
+            cn1_r0 = cn_r0 if cmid_r0 else 1.0; cz1_r0 = czs_r0 if cmid_r0 else 1.0
+            ct_r0 = cn_r0 * cn_r0; cs_r0 = cd_r0 * cd_r0
+            ct2_r0 = ct_r0 * ct_r0; cs2_r0 = cs_r0 * cs_r0
+            cpp_r0 = (ATAN_P0 * cs_r0 + ATAN_P1 * ct_r0) * cs2_r0 + (ATAN_P2 * cs_r0 + ATAN_P3 * ct_r0) * ct2_r0
+            cqq_r0 = ((cs_r0 + ATAN_Q1 * ct_r0) * cs2_r0 + (ATAN_Q2 * cs_r0 + ATAN_Q3 * ct_r0) * ct2_r0) * cs_r0
+            can_r0 = cy0_r0 * cd_r0 * cqq_r0 + cn1_r0 * (cqq_r0 + ct_r0 * cpp_r0)
+            cad_r0 = cd_r0 * cqq_r0 * cz1_r0
+            c1z_r0 = 1.0 + cza_r0 * cza_r0
+            cNr0 = hka * cad_r0 + hks * can_r0 * c1z_r0; cDr0 = c1z_r0 * cad_r0
+            chs0 = (cNl0 * cDr0 + cNr0 * cDl0) / (cDl0 * cDr0)
+            lat0 = -f0 * cxy0 * chs0 + q0 * cdt0
+            yaw0 = -e0 * f0 * cxx0 * chs0
+            cdr1 = tb[4, l]; cdt1 = tb[5, l]; csl1 = tb[6, l]; csr1 = tb[7, l]
+            cxy1 = x10 * iv - x5
+            cxx1 = e1 * x11 * iv + cdr1 * ir1
+            csy1 = cxy1 * csl1; ccy1 = cxy1 * csr1
+            cUl1 = us1 * math.sqrt(cxx1 * cxx1 + csy1 * csy1)
+            cUr1 = us1 * math.sqrt(cxx1 * cxx1 + ccy1 * ccy1)
+            cis1 = 1.0 / (csl1 * csr1)
+            cul1 = cUl1 * csr1 * cis1; cur1 = cUr1 * csl1 * cis1
+            cza_l1 = kza * cul1; czs_l1 = kzs * cul1
+            cbig_l1 = czs_l1 > T3P8; cmid_l1 = czs_l1 > TP8
+            cn_l1 = -1.0 if cbig_l1 else ((czs_l1 - 1.0) if cmid_l1 else czs_l1)
+            cd_l1 = czs_l1 if cbig_l1 else ((czs_l1 + 1.0) if cmid_l1 else 1.0)
+            cy0_l1 = PIO2 if cbig_l1 else (PIO4 if cmid_l1 else 0.0)
+            cn1_l1 = cn_l1 if cmid_l1 else 1.0; cz1_l1 = czs_l1 if cmid_l1 else 1.0
+            ct_l1 = cn_l1 * cn_l1; cs_l1 = cd_l1 * cd_l1
+            ct2_l1 = ct_l1 * ct_l1; cs2_l1 = cs_l1 * cs_l1
+            cpp_l1 = (ATAN_P0 * cs_l1 + ATAN_P1 * ct_l1) * cs2_l1 + (ATAN_P2 * cs_l1 + ATAN_P3 * ct_l1) * ct2_l1
+            cqq_l1 = ((cs_l1 + ATAN_Q1 * ct_l1) * cs2_l1 + (ATAN_Q2 * cs_l1 + ATAN_Q3 * ct_l1) * ct2_l1) * cs_l1
+            can_l1 = cy0_l1 * cd_l1 * cqq_l1 + cn1_l1 * (cqq_l1 + ct_l1 * cpp_l1)
+            cad_l1 = cd_l1 * cqq_l1 * cz1_l1
+            c1z_l1 = 1.0 + cza_l1 * cza_l1
+            cNl1 = hka * cad_l1 + hks * can_l1 * c1z_l1; cDl1 = c1z_l1 * cad_l1
+            cza_r1 = kza * cur1; czs_r1 = kzs * cur1
+            cbig_r1 = czs_r1 > T3P8; cmid_r1 = czs_r1 > TP8
+            cn_r1 = -1.0 if cbig_r1 else ((czs_r1 - 1.0) if cmid_r1 else czs_r1)
+            cd_r1 = czs_r1 if cbig_r1 else ((czs_r1 + 1.0) if cmid_r1 else 1.0)
+            cy0_r1 = PIO2 if cbig_r1 else (PIO4 if cmid_r1 else 0.0)
+            cn1_r1 = cn_r1 if cmid_r1 else 1.0; cz1_r1 = czs_r1 if cmid_r1 else 1.0
+            ct_r1 = cn_r1 * cn_r1; cs_r1 = cd_r1 * cd_r1
+            ct2_r1 = ct_r1 * ct_r1; cs2_r1 = cs_r1 * cs_r1
+            cpp_r1 = (ATAN_P0 * cs_r1 + ATAN_P1 * ct_r1) * cs2_r1 + (ATAN_P2 * cs_r1 + ATAN_P3 * ct_r1) * ct2_r1
+            cqq_r1 = ((cs_r1 + ATAN_Q1 * ct_r1) * cs2_r1 + (ATAN_Q2 * cs_r1 + ATAN_Q3 * ct_r1) * ct2_r1) * cs_r1
+            can_r1 = cy0_r1 * cd_r1 * cqq_r1 + cn1_r1 * (cqq_r1 + ct_r1 * cpp_r1)
+            cad_r1 = cd_r1 * cqq_r1 * cz1_r1
+            c1z_r1 = 1.0 + cza_r1 * cza_r1
+            cNr1 = hka * cad_r1 + hks * can_r1 * c1z_r1; cDr1 = c1z_r1 * cad_r1
+            chs1 = (cNl1 * cDr1 + cNr1 * cDl1) / (cDl1 * cDr1)
+            lat1 = -f1 * cxy1 * chs1 + q1 * cdt1
+            yaw1 = -e1 * f1 * cxx1 * chs1
+            k0 = a0_6 * x6
+            k1 = a1_7 * x7
+            k2 = a2_8 * x8
+            k3 = a3_9 * x9
+            k4 = a4_10 * x10
+            k5 = a5_11 * x11
+            k6 = a6_0 * x0 + a6_2 * x2 + a6_4 * x4 + a6_6 * x6 + a6_8 * x8 + a6_10 * x10
+            k7 = a7_1 * x1 + a7_2 * x2 + a7_3 * x3 + a7_4 * x4 + a7_5 * x5 + a7_7 * x7 + a7_8 * x8 + a7_9 * x9 + a7_10 * x10 + a7_11 * x11
+            k8 = a8_0 * x0 + a8_1 * x1 + a8_2 * x2 + a8_6 * x6 + a8_7 * x7 + a8_8 * x8 + im0 * lat0
+            k9 = a9_1 * x1 + a9_3 * x3 + a9_7 * x7 + a9_9 * x9 + ii0 * yaw0
+            k10 = a10_0 * x0 + a10_1 * x1 + a10_4 * x4 + a10_6 * x6 + a10_7 * x7 + a10_10 * x10 + im1 * lat1
+            k11 = a11_1 * x1 + a11_5 * x5 + a11_7 * x7 + a11_11 * x11 + ii1 * yaw1
+            acc[0, l] += 2.0 * k0
+            acc[1, l] += 2.0 * k1
+            acc[2, l] += 2.0 * k2
+            acc[3, l] += 2.0 * k3
+            acc[4, l] += 2.0 * k4
+            acc[5, l] += 2.0 * k5
+            acc[6, l] += 2.0 * k6
+            acc[7, l] += 2.0 * k7
+            acc[8, l] += 2.0 * k8
+            acc[9, l] += 2.0 * k9
+            acc[10, l] += 2.0 * k10
+            acc[11, l] += 2.0 * k11
+            st[0, l] = xs[0, l] + h2 * k0
+            st[1, l] = xs[1, l] + h2 * k1
+            st[2, l] = xs[2, l] + h2 * k2
+            st[3, l] = xs[3, l] + h2 * k3
+            st[4, l] = xs[4, l] + h2 * k4
+            st[5, l] = xs[5, l] + h2 * k5
+            st[6, l] = xs[6, l] + h2 * k6
+            st[7, l] = xs[7, l] + h2 * k7
+            st[8, l] = xs[8, l] + h2 * k8
+            st[9, l] = xs[9, l] + h2 * k9
+            st[10, l] = xs[10, l] + h2 * k10
+            st[11, l] = xs[11, l] + h2 * k11
+            dd[0, l] = st[2, l] - uh[0, l]; dd[1, l] = st[4, l] - uh[1, l]
+        # stage 3: the table at every wheelset's d, then the forces and the update
+        _table_rows(dd, tab, tab_d0, tab_inv_h, top, kmax, tb)
+        for l in range(LANES):
+            x0 = st[0, l]; x1 = st[1, l]; x2 = st[2, l]; x3 = st[3, l]; x4 = st[4, l]; x5 = st[5, l]; x6 = st[6, l]; x7 = st[7, l]; x8 = st[8, l]; x9 = st[9, l]; x10 = st[10, l]; x11 = st[11, l]
+            cdr0 = tb[0, l]; cdt0 = tb[1, l]; csl0 = tb[2, l]; csr0 = tb[3, l]
+            cxy0 = x8 * iv - x3
+            cxx0 = e0 * x9 * iv + cdr0 * ir0
+            csy0 = cxy0 * csl0; ccy0 = cxy0 * csr0
+            cUl0 = us0 * math.sqrt(cxx0 * cxx0 + csy0 * csy0)
+            cUr0 = us0 * math.sqrt(cxx0 * cxx0 + ccy0 * ccy0)
+            cis0 = 1.0 / (csl0 * csr0)
+            cul0 = cUl0 * csr0 * cis0; cur0 = cUr0 * csl0 * cis0
+            cza_l0 = kza * cul0; czs_l0 = kzs * cul0
+            cbig_l0 = czs_l0 > T3P8; cmid_l0 = czs_l0 > TP8
+            cn_l0 = -1.0 if cbig_l0 else ((czs_l0 - 1.0) if cmid_l0 else czs_l0)
+            cd_l0 = czs_l0 if cbig_l0 else ((czs_l0 + 1.0) if cmid_l0 else 1.0)
+            cy0_l0 = PIO2 if cbig_l0 else (PIO4 if cmid_l0 else 0.0)
+            cn1_l0 = cn_l0 if cmid_l0 else 1.0; cz1_l0 = czs_l0 if cmid_l0 else 1.0
+            ct_l0 = cn_l0 * cn_l0; cs_l0 = cd_l0 * cd_l0
+            ct2_l0 = ct_l0 * ct_l0; cs2_l0 = cs_l0 * cs_l0
+            cpp_l0 = (ATAN_P0 * cs_l0 + ATAN_P1 * ct_l0) * cs2_l0 + (ATAN_P2 * cs_l0 + ATAN_P3 * ct_l0) * ct2_l0
+            cqq_l0 = ((cs_l0 + ATAN_Q1 * ct_l0) * cs2_l0 + (ATAN_Q2 * cs_l0 + ATAN_Q3 * ct_l0) * ct2_l0) * cs_l0
+            can_l0 = cy0_l0 * cd_l0 * cqq_l0 + cn1_l0 * (cqq_l0 + ct_l0 * cpp_l0)
+            cad_l0 = cd_l0 * cqq_l0 * cz1_l0
+            c1z_l0 = 1.0 + cza_l0 * cza_l0
+            cNl0 = hka * cad_l0 + hks * can_l0 * c1z_l0; cDl0 = c1z_l0 * cad_l0
+            cza_r0 = kza * cur0; czs_r0 = kzs * cur0
+            cbig_r0 = czs_r0 > T3P8; cmid_r0 = czs_r0 > TP8
+            cn_r0 = -1.0 if cbig_r0 else ((czs_r0 - 1.0) if cmid_r0 else czs_r0)
+            cd_r0 = czs_r0 if cbig_r0 else ((czs_r0 + 1.0) if cmid_r0 else 1.0)
+            cy0_r0 = PIO2 if cbig_r0 else (PIO4 if cmid_r0 else 0.0)
+            cn1_r0 = cn_r0 if cmid_r0 else 1.0; cz1_r0 = czs_r0 if cmid_r0 else 1.0
+            ct_r0 = cn_r0 * cn_r0; cs_r0 = cd_r0 * cd_r0
+            ct2_r0 = ct_r0 * ct_r0; cs2_r0 = cs_r0 * cs_r0
+            cpp_r0 = (ATAN_P0 * cs_r0 + ATAN_P1 * ct_r0) * cs2_r0 + (ATAN_P2 * cs_r0 + ATAN_P3 * ct_r0) * ct2_r0
+            cqq_r0 = ((cs_r0 + ATAN_Q1 * ct_r0) * cs2_r0 + (ATAN_Q2 * cs_r0 + ATAN_Q3 * ct_r0) * ct2_r0) * cs_r0
+            can_r0 = cy0_r0 * cd_r0 * cqq_r0 + cn1_r0 * (cqq_r0 + ct_r0 * cpp_r0)
+            cad_r0 = cd_r0 * cqq_r0 * cz1_r0
+            c1z_r0 = 1.0 + cza_r0 * cza_r0
+            cNr0 = hka * cad_r0 + hks * can_r0 * c1z_r0; cDr0 = c1z_r0 * cad_r0
+            chs0 = (cNl0 * cDr0 + cNr0 * cDl0) / (cDl0 * cDr0)
+            lat0 = -f0 * cxy0 * chs0 + q0 * cdt0
+            yaw0 = -e0 * f0 * cxx0 * chs0
+            cdr1 = tb[4, l]; cdt1 = tb[5, l]; csl1 = tb[6, l]; csr1 = tb[7, l]
+            cxy1 = x10 * iv - x5
+            cxx1 = e1 * x11 * iv + cdr1 * ir1
+            csy1 = cxy1 * csl1; ccy1 = cxy1 * csr1
+            cUl1 = us1 * math.sqrt(cxx1 * cxx1 + csy1 * csy1)
+            cUr1 = us1 * math.sqrt(cxx1 * cxx1 + ccy1 * ccy1)
+            cis1 = 1.0 / (csl1 * csr1)
+            cul1 = cUl1 * csr1 * cis1; cur1 = cUr1 * csl1 * cis1
+            cza_l1 = kza * cul1; czs_l1 = kzs * cul1
+            cbig_l1 = czs_l1 > T3P8; cmid_l1 = czs_l1 > TP8
+            cn_l1 = -1.0 if cbig_l1 else ((czs_l1 - 1.0) if cmid_l1 else czs_l1)
+            cd_l1 = czs_l1 if cbig_l1 else ((czs_l1 + 1.0) if cmid_l1 else 1.0)
+            cy0_l1 = PIO2 if cbig_l1 else (PIO4 if cmid_l1 else 0.0)
+            cn1_l1 = cn_l1 if cmid_l1 else 1.0; cz1_l1 = czs_l1 if cmid_l1 else 1.0
+            ct_l1 = cn_l1 * cn_l1; cs_l1 = cd_l1 * cd_l1
+            ct2_l1 = ct_l1 * ct_l1; cs2_l1 = cs_l1 * cs_l1
+            cpp_l1 = (ATAN_P0 * cs_l1 + ATAN_P1 * ct_l1) * cs2_l1 + (ATAN_P2 * cs_l1 + ATAN_P3 * ct_l1) * ct2_l1
+            cqq_l1 = ((cs_l1 + ATAN_Q1 * ct_l1) * cs2_l1 + (ATAN_Q2 * cs_l1 + ATAN_Q3 * ct_l1) * ct2_l1) * cs_l1
+            can_l1 = cy0_l1 * cd_l1 * cqq_l1 + cn1_l1 * (cqq_l1 + ct_l1 * cpp_l1)
+            cad_l1 = cd_l1 * cqq_l1 * cz1_l1
+            c1z_l1 = 1.0 + cza_l1 * cza_l1
+            cNl1 = hka * cad_l1 + hks * can_l1 * c1z_l1; cDl1 = c1z_l1 * cad_l1
+            cza_r1 = kza * cur1; czs_r1 = kzs * cur1
+            cbig_r1 = czs_r1 > T3P8; cmid_r1 = czs_r1 > TP8
+            cn_r1 = -1.0 if cbig_r1 else ((czs_r1 - 1.0) if cmid_r1 else czs_r1)
+            cd_r1 = czs_r1 if cbig_r1 else ((czs_r1 + 1.0) if cmid_r1 else 1.0)
+            cy0_r1 = PIO2 if cbig_r1 else (PIO4 if cmid_r1 else 0.0)
+            cn1_r1 = cn_r1 if cmid_r1 else 1.0; cz1_r1 = czs_r1 if cmid_r1 else 1.0
+            ct_r1 = cn_r1 * cn_r1; cs_r1 = cd_r1 * cd_r1
+            ct2_r1 = ct_r1 * ct_r1; cs2_r1 = cs_r1 * cs_r1
+            cpp_r1 = (ATAN_P0 * cs_r1 + ATAN_P1 * ct_r1) * cs2_r1 + (ATAN_P2 * cs_r1 + ATAN_P3 * ct_r1) * ct2_r1
+            cqq_r1 = ((cs_r1 + ATAN_Q1 * ct_r1) * cs2_r1 + (ATAN_Q2 * cs_r1 + ATAN_Q3 * ct_r1) * ct2_r1) * cs_r1
+            can_r1 = cy0_r1 * cd_r1 * cqq_r1 + cn1_r1 * (cqq_r1 + ct_r1 * cpp_r1)
+            cad_r1 = cd_r1 * cqq_r1 * cz1_r1
+            c1z_r1 = 1.0 + cza_r1 * cza_r1
+            cNr1 = hka * cad_r1 + hks * can_r1 * c1z_r1; cDr1 = c1z_r1 * cad_r1
+            chs1 = (cNl1 * cDr1 + cNr1 * cDl1) / (cDl1 * cDr1)
+            lat1 = -f1 * cxy1 * chs1 + q1 * cdt1
+            yaw1 = -e1 * f1 * cxx1 * chs1
+            k0 = a0_6 * x6
+            k1 = a1_7 * x7
+            k2 = a2_8 * x8
+            k3 = a3_9 * x9
+            k4 = a4_10 * x10
+            k5 = a5_11 * x11
+            k6 = a6_0 * x0 + a6_2 * x2 + a6_4 * x4 + a6_6 * x6 + a6_8 * x8 + a6_10 * x10
+            k7 = a7_1 * x1 + a7_2 * x2 + a7_3 * x3 + a7_4 * x4 + a7_5 * x5 + a7_7 * x7 + a7_8 * x8 + a7_9 * x9 + a7_10 * x10 + a7_11 * x11
+            k8 = a8_0 * x0 + a8_1 * x1 + a8_2 * x2 + a8_6 * x6 + a8_7 * x7 + a8_8 * x8 + im0 * lat0
+            k9 = a9_1 * x1 + a9_3 * x3 + a9_7 * x7 + a9_9 * x9 + ii0 * yaw0
+            k10 = a10_0 * x0 + a10_1 * x1 + a10_4 * x4 + a10_6 * x6 + a10_7 * x7 + a10_10 * x10 + im1 * lat1
+            k11 = a11_1 * x1 + a11_5 * x5 + a11_7 * x7 + a11_11 * x11 + ii1 * yaw1
+            acc[0, l] += 2.0 * k0
+            acc[1, l] += 2.0 * k1
+            acc[2, l] += 2.0 * k2
+            acc[3, l] += 2.0 * k3
+            acc[4, l] += 2.0 * k4
+            acc[5, l] += 2.0 * k5
+            acc[6, l] += 2.0 * k6
+            acc[7, l] += 2.0 * k7
+            acc[8, l] += 2.0 * k8
+            acc[9, l] += 2.0 * k9
+            acc[10, l] += 2.0 * k10
+            acc[11, l] += 2.0 * k11
+            st[0, l] = xs[0, l] + h * k0
+            st[1, l] = xs[1, l] + h * k1
+            st[2, l] = xs[2, l] + h * k2
+            st[3, l] = xs[3, l] + h * k3
+            st[4, l] = xs[4, l] + h * k4
+            st[5, l] = xs[5, l] + h * k5
+            st[6, l] = xs[6, l] + h * k6
+            st[7, l] = xs[7, l] + h * k7
+            st[8, l] = xs[8, l] + h * k8
+            st[9, l] = xs[9, l] + h * k9
+            st[10, l] = xs[10, l] + h * k10
+            st[11, l] = xs[11, l] + h * k11
+            dd[0, l] = st[2, l] - u1[0, l]; dd[1, l] = st[4, l] - u1[1, l]
+        # stage 4: the table at every wheelset's d, then the forces and the update
+        _table_rows(dd, tab, tab_d0, tab_inv_h, top, kmax, tb)
+        for l in range(LANES):
+            x0 = st[0, l]; x1 = st[1, l]; x2 = st[2, l]; x3 = st[3, l]; x4 = st[4, l]; x5 = st[5, l]; x6 = st[6, l]; x7 = st[7, l]; x8 = st[8, l]; x9 = st[9, l]; x10 = st[10, l]; x11 = st[11, l]
+            cdr0 = tb[0, l]; cdt0 = tb[1, l]; csl0 = tb[2, l]; csr0 = tb[3, l]
+            cxy0 = x8 * iv - x3
+            cxx0 = e0 * x9 * iv + cdr0 * ir0
+            csy0 = cxy0 * csl0; ccy0 = cxy0 * csr0
+            cUl0 = us0 * math.sqrt(cxx0 * cxx0 + csy0 * csy0)
+            cUr0 = us0 * math.sqrt(cxx0 * cxx0 + ccy0 * ccy0)
+            cis0 = 1.0 / (csl0 * csr0)
+            cul0 = cUl0 * csr0 * cis0; cur0 = cUr0 * csl0 * cis0
+            cza_l0 = kza * cul0; czs_l0 = kzs * cul0
+            cbig_l0 = czs_l0 > T3P8; cmid_l0 = czs_l0 > TP8
+            cn_l0 = -1.0 if cbig_l0 else ((czs_l0 - 1.0) if cmid_l0 else czs_l0)
+            cd_l0 = czs_l0 if cbig_l0 else ((czs_l0 + 1.0) if cmid_l0 else 1.0)
+            cy0_l0 = PIO2 if cbig_l0 else (PIO4 if cmid_l0 else 0.0)
+            cn1_l0 = cn_l0 if cmid_l0 else 1.0; cz1_l0 = czs_l0 if cmid_l0 else 1.0
+            ct_l0 = cn_l0 * cn_l0; cs_l0 = cd_l0 * cd_l0
+            ct2_l0 = ct_l0 * ct_l0; cs2_l0 = cs_l0 * cs_l0
+            cpp_l0 = (ATAN_P0 * cs_l0 + ATAN_P1 * ct_l0) * cs2_l0 + (ATAN_P2 * cs_l0 + ATAN_P3 * ct_l0) * ct2_l0
+            cqq_l0 = ((cs_l0 + ATAN_Q1 * ct_l0) * cs2_l0 + (ATAN_Q2 * cs_l0 + ATAN_Q3 * ct_l0) * ct2_l0) * cs_l0
+            can_l0 = cy0_l0 * cd_l0 * cqq_l0 + cn1_l0 * (cqq_l0 + ct_l0 * cpp_l0)
+            cad_l0 = cd_l0 * cqq_l0 * cz1_l0
+            c1z_l0 = 1.0 + cza_l0 * cza_l0
+            cNl0 = hka * cad_l0 + hks * can_l0 * c1z_l0; cDl0 = c1z_l0 * cad_l0
+            cza_r0 = kza * cur0; czs_r0 = kzs * cur0
+            cbig_r0 = czs_r0 > T3P8; cmid_r0 = czs_r0 > TP8
+            cn_r0 = -1.0 if cbig_r0 else ((czs_r0 - 1.0) if cmid_r0 else czs_r0)
+            cd_r0 = czs_r0 if cbig_r0 else ((czs_r0 + 1.0) if cmid_r0 else 1.0)
+            cy0_r0 = PIO2 if cbig_r0 else (PIO4 if cmid_r0 else 0.0)
+            cn1_r0 = cn_r0 if cmid_r0 else 1.0; cz1_r0 = czs_r0 if cmid_r0 else 1.0
+            ct_r0 = cn_r0 * cn_r0; cs_r0 = cd_r0 * cd_r0
+            ct2_r0 = ct_r0 * ct_r0; cs2_r0 = cs_r0 * cs_r0
+            cpp_r0 = (ATAN_P0 * cs_r0 + ATAN_P1 * ct_r0) * cs2_r0 + (ATAN_P2 * cs_r0 + ATAN_P3 * ct_r0) * ct2_r0
+            cqq_r0 = ((cs_r0 + ATAN_Q1 * ct_r0) * cs2_r0 + (ATAN_Q2 * cs_r0 + ATAN_Q3 * ct_r0) * ct2_r0) * cs_r0
+            can_r0 = cy0_r0 * cd_r0 * cqq_r0 + cn1_r0 * (cqq_r0 + ct_r0 * cpp_r0)
+            cad_r0 = cd_r0 * cqq_r0 * cz1_r0
+            c1z_r0 = 1.0 + cza_r0 * cza_r0
+            cNr0 = hka * cad_r0 + hks * can_r0 * c1z_r0; cDr0 = c1z_r0 * cad_r0
+            chs0 = (cNl0 * cDr0 + cNr0 * cDl0) / (cDl0 * cDr0)
+            lat0 = -f0 * cxy0 * chs0 + q0 * cdt0
+            yaw0 = -e0 * f0 * cxx0 * chs0
+            cdr1 = tb[4, l]; cdt1 = tb[5, l]; csl1 = tb[6, l]; csr1 = tb[7, l]
+            cxy1 = x10 * iv - x5
+            cxx1 = e1 * x11 * iv + cdr1 * ir1
+            csy1 = cxy1 * csl1; ccy1 = cxy1 * csr1
+            cUl1 = us1 * math.sqrt(cxx1 * cxx1 + csy1 * csy1)
+            cUr1 = us1 * math.sqrt(cxx1 * cxx1 + ccy1 * ccy1)
+            cis1 = 1.0 / (csl1 * csr1)
+            cul1 = cUl1 * csr1 * cis1; cur1 = cUr1 * csl1 * cis1
+            cza_l1 = kza * cul1; czs_l1 = kzs * cul1
+            cbig_l1 = czs_l1 > T3P8; cmid_l1 = czs_l1 > TP8
+            cn_l1 = -1.0 if cbig_l1 else ((czs_l1 - 1.0) if cmid_l1 else czs_l1)
+            cd_l1 = czs_l1 if cbig_l1 else ((czs_l1 + 1.0) if cmid_l1 else 1.0)
+            cy0_l1 = PIO2 if cbig_l1 else (PIO4 if cmid_l1 else 0.0)
+            cn1_l1 = cn_l1 if cmid_l1 else 1.0; cz1_l1 = czs_l1 if cmid_l1 else 1.0
+            ct_l1 = cn_l1 * cn_l1; cs_l1 = cd_l1 * cd_l1
+            ct2_l1 = ct_l1 * ct_l1; cs2_l1 = cs_l1 * cs_l1
+            cpp_l1 = (ATAN_P0 * cs_l1 + ATAN_P1 * ct_l1) * cs2_l1 + (ATAN_P2 * cs_l1 + ATAN_P3 * ct_l1) * ct2_l1
+            cqq_l1 = ((cs_l1 + ATAN_Q1 * ct_l1) * cs2_l1 + (ATAN_Q2 * cs_l1 + ATAN_Q3 * ct_l1) * ct2_l1) * cs_l1
+            can_l1 = cy0_l1 * cd_l1 * cqq_l1 + cn1_l1 * (cqq_l1 + ct_l1 * cpp_l1)
+            cad_l1 = cd_l1 * cqq_l1 * cz1_l1
+            c1z_l1 = 1.0 + cza_l1 * cza_l1
+            cNl1 = hka * cad_l1 + hks * can_l1 * c1z_l1; cDl1 = c1z_l1 * cad_l1
+            cza_r1 = kza * cur1; czs_r1 = kzs * cur1
+            cbig_r1 = czs_r1 > T3P8; cmid_r1 = czs_r1 > TP8
+            cn_r1 = -1.0 if cbig_r1 else ((czs_r1 - 1.0) if cmid_r1 else czs_r1)
+            cd_r1 = czs_r1 if cbig_r1 else ((czs_r1 + 1.0) if cmid_r1 else 1.0)
+            cy0_r1 = PIO2 if cbig_r1 else (PIO4 if cmid_r1 else 0.0)
+            cn1_r1 = cn_r1 if cmid_r1 else 1.0; cz1_r1 = czs_r1 if cmid_r1 else 1.0
+            ct_r1 = cn_r1 * cn_r1; cs_r1 = cd_r1 * cd_r1
+            ct2_r1 = ct_r1 * ct_r1; cs2_r1 = cs_r1 * cs_r1
+            cpp_r1 = (ATAN_P0 * cs_r1 + ATAN_P1 * ct_r1) * cs2_r1 + (ATAN_P2 * cs_r1 + ATAN_P3 * ct_r1) * ct2_r1
+            cqq_r1 = ((cs_r1 + ATAN_Q1 * ct_r1) * cs2_r1 + (ATAN_Q2 * cs_r1 + ATAN_Q3 * ct_r1) * ct2_r1) * cs_r1
+            can_r1 = cy0_r1 * cd_r1 * cqq_r1 + cn1_r1 * (cqq_r1 + ct_r1 * cpp_r1)
+            cad_r1 = cd_r1 * cqq_r1 * cz1_r1
+            c1z_r1 = 1.0 + cza_r1 * cza_r1
+            cNr1 = hka * cad_r1 + hks * can_r1 * c1z_r1; cDr1 = c1z_r1 * cad_r1
+            chs1 = (cNl1 * cDr1 + cNr1 * cDl1) / (cDl1 * cDr1)
+            lat1 = -f1 * cxy1 * chs1 + q1 * cdt1
+            yaw1 = -e1 * f1 * cxx1 * chs1
+            k0 = a0_6 * x6
+            k1 = a1_7 * x7
+            k2 = a2_8 * x8
+            k3 = a3_9 * x9
+            k4 = a4_10 * x10
+            k5 = a5_11 * x11
+            k6 = a6_0 * x0 + a6_2 * x2 + a6_4 * x4 + a6_6 * x6 + a6_8 * x8 + a6_10 * x10
+            k7 = a7_1 * x1 + a7_2 * x2 + a7_3 * x3 + a7_4 * x4 + a7_5 * x5 + a7_7 * x7 + a7_8 * x8 + a7_9 * x9 + a7_10 * x10 + a7_11 * x11
+            k8 = a8_0 * x0 + a8_1 * x1 + a8_2 * x2 + a8_6 * x6 + a8_7 * x7 + a8_8 * x8 + im0 * lat0
+            k9 = a9_1 * x1 + a9_3 * x3 + a9_7 * x7 + a9_9 * x9 + ii0 * yaw0
+            k10 = a10_0 * x0 + a10_1 * x1 + a10_4 * x4 + a10_6 * x6 + a10_7 * x7 + a10_10 * x10 + im1 * lat1
+            k11 = a11_1 * x1 + a11_5 * x5 + a11_7 * x7 + a11_11 * x11 + ii1 * yaw1
+            xs[0, l] += h6 * (acc[0, l] + k0)
+            xs[1, l] += h6 * (acc[1, l] + k1)
+            xs[2, l] += h6 * (acc[2, l] + k2)
+            xs[3, l] += h6 * (acc[3, l] + k3)
+            xs[4, l] += h6 * (acc[4, l] + k4)
+            xs[5, l] += h6 * (acc[5, l] + k5)
+            xs[6, l] += h6 * (acc[6, l] + k6)
+            xs[7, l] += h6 * (acc[7, l] + k7)
+            xs[8, l] += h6 * (acc[8, l] + k8)
+            xs[9, l] += h6 * (acc[9, l] + k9)
+            xs[10, l] += h6 * (acc[10, l] + k10)
+            xs[11, l] += h6 * (acc[11, l] + k11)
+    if want_vmax:
+        for l in range(LANES):
+            vmax[0, l0 + l] = vm0[l]; vmax[1, l0 + l] = vm1[l]
+    for i in range(12):
+        for l in range(LANES):
+            x[i, l0 + l] = xs[i, l]
+    for i in range(ny):
+        for l in range(LANES):
+            sumsq[i, l0 + l] = sq[i, l]
+
+
+@njit(**_PJIT)
+def vx_table_rk4_polach_y32_bogie(x, eta, offs, n_steps, a, cw, k_a, k_s, r, dt, out, states, sumsq, vmax, want_out, want_states, want_vmax, inv_v, tab, tab_d0, tab_inv_h):
+    """Classical RK4 steps of a vehicle of 12 states and 2 wheelsets, the contact table on every
+    wheelset, creep law 'polach' (TABLE_STRUCTURES['y32_bogie']): the lines of
+    :func:`simulator.engine._generic_kernels.nonlinear_rk4_chunk` on its table's path, on the
+    structural non-zeros of the suspension's first-order matrix ``a``; ``tab`` (n, 8) the table's
+    four columns (TABLE_COLUMNS) at its nodes and their forward differences. Outputs y = r z."""
+    for blk in prange(x.shape[1] // LANES):
+        _vx_table_rk4_polach_y32_bogie_block(np.int64(blk), x, eta, offs, n_steps, a, cw, k_a, k_s, r, dt, out, states, sumsq, vmax, want_out, want_states, want_vmax, inv_v, tab, tab_d0, tab_inv_h)

@@ -178,8 +178,11 @@ def check_method(method, contact) -> None:
 class VehicleNonlinearModel:
     """Any vehicle (:mod:`simulator.model.vehicle`) with the contact ``contact`` on every wheelset, RK4
     with step ``dt``: the suspension's first-order matrix plus each wheelset's creep and flange forces
-    (:func:`simulator.engine._generic_kernels.nonlinear_rk4_chunk`, dense, any size). Outputs are rows
-    over z = [x, u, x', Sigma Y per wheelset] at the start of every step, as :class:`NonlinearModel`'s.
+    (:func:`simulator.engine._generic_kernels.nonlinear_rk4_chunk`, dense, any size; on the profiles'
+    table, a built-in structure of :data:`simulator.engine._vehicle_kernels.TABLE_STRUCTURES`, the paper's
+    bogie, runs its generated kernel ``vx_table_rk4_<law>_<tag>``, the same equations unrolled). Outputs
+    are rows over z = [x, u, x', Sigma Y per wheelset] at the start of every step, as
+    :class:`NonlinearModel`'s.
 
     Attributes
     ----------
@@ -192,6 +195,8 @@ class VehicleNonlinearModel:
     outputs : tuple of Output
     input_rows : tuple of int
         Each input's row offset on the track grid.
+    generated_kernels : bool
+        False: the dense kernel even where a generated one fits.
     """
 
     model: object
@@ -201,6 +206,9 @@ class VehicleNonlinearModel:
     outputs: tuple
     input_rows: tuple
     samples_per_step: int = 2
+    #: Run a built-in vehicle's generated table kernel where one fits (False: the dense kernel always,
+    #: as the tests and benchmarks compare them).
+    generated_kernels: bool = True
 
     @property
     def description(self) -> str:
@@ -212,7 +220,8 @@ class VehicleNonlinearModel:
         return self.operands()
 
     def operands(self) -> dict:
-        """Kernel operands: ``a`` (n, n), ``cw`` (K, 8), ``r`` (n_y, 2 n + 2 K), ``offs``, ``wy``, ``wpsi``."""
+        """Kernel operands: ``a`` (n, n), ``cw`` (K, 10), ``r`` (n_y, 2 n + 2 K), ``offs``, ``wy``, ``wpsi``, the
+        contact table (``tab``, ``tab_d0``, ``tab_inv_h``) and ``table_kernel``, the generated kernel's tag or ""."""
         from simulator.engine import _generic_kernels as g
 
         model, c = self.model, self.contact
@@ -226,13 +235,17 @@ class VehicleNonlinearModel:
             cw[k, g.CW_KF] = c.flange_stiffness_n_m if c.flange_contact else 0.0
             cw[k, g.CW_INV_M], cw[k, g.CW_INV_I] = 1.0 / M[iy], 1.0 / M[ip]
             cw[k, g.CW_Q], cw[k, g.CW_INV_R] = w.Q, 1.0 / w.r
+        a = np.ascontiguousarray(model.suspension_first_order())
+        tag = ""
         if c.profiles:  # the contact geometry's table replaces the cone and the dead-band flange
             t = c.table()
             cw[:, g.CW_KF] = 0.0
-            tab = {"tab": np.ascontiguousarray(t.values), "tab_d0": t.d0, "tab_inv_h": 1.0 / t.step}
+            tag = _table_kernel(model, a) if self.generated_kernels else ""
+            values = table_kernel_operand(t.values) if tag else np.ascontiguousarray(t.values)
+            tab = {"tab": values, "tab_d0": t.d0, "tab_inv_h": 1.0 / t.step}
         else:
             tab = {"tab": np.zeros((0, 5)), "tab_d0": 0.0, "tab_inv_h": 0.0}
-        return {"a": np.ascontiguousarray(model.suspension_first_order()), "cw": cw, **tab,
+        return {"a": a, "cw": cw, **tab, "table_kernel": tag,
                 "r": np.ascontiguousarray(vehicle_output_rows(model, self.speed, self.outputs)),
                 "offs": np.array(self.input_rows, dtype=np.int64),
                 "wy": np.array([iy for iy, _ in rows], dtype=np.int64),
@@ -247,6 +260,20 @@ class VehicleNonlinearModel:
         c = self.contact
         law = CREEP_LAWS[c.creep_law]
 
+        if m["table_kernel"]:  # a built-in vehicle's generated kernel of the contact table
+            from simulator.engine import _vehicle_kernels as vk
+
+            suffix = {code: name for name, code in vk.TABLE_LAWS.items()}[law]
+            kernel = getattr(vk, f"vx_table_rk4_{suffix}_{m['table_kernel']}")
+
+            def call(x_k, eta_k, n_a, n_steps, out_k, st_k, sq_k, vm_k, want_out, want_states, want_vmax):
+                kernel(x_k, eta_k, m["offs"], n_steps, m["a"], m["cw"], c.polach_k_a, c.polach_k_s, m["r"], self.dt,
+                       out_k, st_k, sq_k, vm_k, want_out, want_states, want_vmax, 1.0 / self.speed, m["tab"],
+                       m["tab_d0"], m["tab_inv_h"])
+
+            return run_lanes(call, 2, len(self.outputs), "rk4", eta, n_a, x, n_steps, out=out, states=states,
+                             sumsq=sumsq, vmax=vmax, threads=threads, n_states=self.model.n_states)
+
         def call(x_k, eta_k, n_a, n_steps, out_k, st_k, sq_k, vm_k, want_out, want_states, want_vmax):
             _generic_kernels.nonlinear_rk4_chunk(x_k, eta_k, m["offs"], n_steps, m["a"], m["wy"], m["wpsi"],
                                                  self.model.n_q, m["cw"], law, c.polach_k_a, c.polach_k_s, m["r"],
@@ -255,6 +282,35 @@ class VehicleNonlinearModel:
 
         return run_lanes(call, 2, len(self.outputs), "rk4", eta, n_a, x, n_steps, out=out, states=states,
                          sumsq=sumsq, vmax=vmax, threads=threads, n_states=self.model.n_states)
+
+
+def _table_kernel(model, a: np.ndarray) -> str:
+    """The tag of the generated table kernel (:data:`simulator.engine._vehicle_kernels.TABLE_STRUCTURES`)
+    that fits a vehicle: its sizes, its wheelsets' coordinates and no non-zero of the suspension's
+    first-order matrix ``a`` outside the generated pattern; "" when none does (the dense kernel runs)."""
+    from simulator.engine._vehicle_kernels import TABLE_PATTERNS, TABLE_STRUCTURES
+
+    coords = tuple((int(iy), int(ip)) for iy, ip in model.wheelset_coordinates)
+    for tag, (_, n, K, wheelsets, n_q) in TABLE_STRUCTURES.items():
+        if (n, K, tuple(map(tuple, wheelsets)), n_q) != (a.shape[0], len(coords), coords, model.n_q):
+            continue
+        mask = np.ones(a.shape, bool)
+        mask[tuple(np.array(TABLE_PATTERNS[tag]).T)] = False
+        if not np.any(a[mask] != 0.0):
+            return tag
+    return ""
+
+
+def table_kernel_operand(values: np.ndarray) -> np.ndarray:
+    """The generated table kernels' table (n, 8) from a :class:`~simulator.model.contact_geometry.ContactTable`'s
+    values (n, 5: Delta r / 2, tan delta_L, tan delta_R, 1 / cos delta_L, 1 / cos delta_R): Delta r / 2,
+    tan delta_L - tan delta_R, 1 / cos delta_L, 1 / cos delta_R, then their forward differences to the
+    next node (0 on the last), so that a node and its slope are one row."""
+    v = np.asarray(values, float)
+    out = np.zeros((v.shape[0], 8))
+    out[:, 0], out[:, 1], out[:, 2], out[:, 3] = v[:, 0], v[:, 1] - v[:, 2], v[:, 3], v[:, 4]
+    out[:-1, 4:] = out[1:, :4] - out[:-1, :4]
+    return out
 
 
 def contact_vehicle(params, contact):
