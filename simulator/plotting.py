@@ -39,12 +39,24 @@ def styled(draw):
 
 
 def _save(fig, path) -> Path:
+    """Write ``fig`` to ``path`` through ``PATH.partial`` and a rename (:class:`simulator.io.files.PartialFile`),
+    so that a signal or a full disk never leaves a truncated figure under its name (issue 28)."""
+    from simulator.io.files import PartialFile
+
     path = Path(path)
     fmt = path.suffix.lower().lstrip(".")
     if fmt not in FORMATS:  # the command line checks this before any work; here for the API
         raise ValueError(f"figure {str(path)!r}: the suffix must be one of {', '.join('.' + f for f in FORMATS)}")
-    fig.savefig(path, format=fmt)
-    plt.close(fig)
+    # (whether an existing figure may be replaced is the caller's check, made before any work)
+    out = PartialFile(path, force=True, what="figure", resumable=False)
+    try:
+        fig.savefig(out.partial, format=fmt)
+    except BaseException:
+        out.abort(keep=False)
+        raise
+    finally:
+        plt.close(fig)
+    out.commit()
     return path
 
 

@@ -252,3 +252,102 @@ def test_progress_bars_count_what_they_say(desc, unit, monkeypatch):
         assert bar.unit == unit
     finally:
         bar.close()
+
+
+def _table(path, S, wavenumbers=(0.01, 10.0)):
+    path.write_text("# convention = paper\nwavenumber_rad_m,psd_m2_per_rad_m\n"
+                    + "".join(f"{w},{S}\n" for w in wavenumbers))
+    return str(path)
+
+
+@pytest.mark.parametrize("S, wavenumbers", [
+    # S = 1e300 gave NaN r.m.s., 1e150 an infinite standard error, both with exit 0 (issue 28)
+    (1e300, (0.01, 10.0)),
+    (1e150, (0.01, 10.0)),
+    # all its power at wavelengths under 6 cm, outside the run's band: every output was 0, sim/pred NaN
+    (1e-6, (100.0, 200.0)),
+])
+def test_a_spectrum_with_no_or_absurd_power_in_the_band_is_refused(S, wavenumbers, tmp_path, capsys):
+    import math
+    import re
+
+    psd = _table(tmp_path / "t.csv", S, wavenumbers)
+    argv = ["simulate", "smoke", "--set", "track.psd=tabulated", "--set", f"track.psd_file={psd}", "--quiet"]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    band = re.search(r"band ([0-9.e+-]+)-([0-9.e+-]+) Hz", err)
+    f_lo, f_hi = float(band.group(1)), float(band.group(2))
+    if wavenumbers[0] > 2 * math.pi * f_hi / (200 / 3.6):
+        assert "has no power in the run's band" in err
+    else:
+        # a flat table over the whole band, convention 'paper': variance = S dOmega / pi (closed form),
+        # dOmega = 2 pi (f_hi - f_lo) / V; 3 significant digits printed (and the band's 4)
+        rms = float(re.search(r"r.m.s. alignment of ([0-9.e+-]+) m", err).group(1))
+        expected = math.sqrt(S * 2 * math.pi * (f_hi - f_lo) / (200 / 3.6) / math.pi)
+        assert rms == pytest.approx(expected, rel=2e-3) and "at most 1 m is accepted" in err
+    # and a table of a track's order runs (1e-7 m^2/(rad/m): about 0.8 mm r.m.s. in the band)
+    _table(tmp_path / "t.csv", "1e-7")
+    assert main(argv + ["--realisations", "2", "--duration", "2"]) == 0
+
+
+def test_a_closed_standard_output_is_one_line():
+    # `bogie simulate >&-` ended in a traceback from the final flush (issue 28)
+    import subprocess
+    import sys
+
+    p = subprocess.run([sys.executable, "-c", "import sys; from simulator.cli import console_main; "
+                        "sys.argv = ['bogie', 'modes']; sys.exit(console_main())"],
+                       stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, close_fds=True,
+                       preexec_fn=lambda: __import__("os").close(1))
+    assert p.returncode == 2
+    assert p.stderr.strip() == ("bogie: error: standard output is closed: the results are printed there; give it "
+                                "a file or /dev/null")
+
+
+def test_a_threading_layer_that_does_not_load_is_one_line(monkeypatch, capsys):
+    # numba raises ValueError("No threading layer could be loaded") at the first parallel kernel: a
+    # traceback with exit 1, which means a failed validation (issue 28)
+    import simulator.cli as cli
+
+    def run(args):
+        raise ValueError("No threading layer could be loaded.\nHINT:\nIntel TBB is required")
+
+    monkeypatch.setenv("NUMBA_THREADING_LAYER", "tbb")
+    parser = cli.build_parser()
+    args = parser.parse_args(["modes"])
+    monkeypatch.setattr(cli, "build_parser", lambda: type("P", (), {"parse_args": lambda self, a: args})())
+    args._run = run
+    assert cli.main(["modes"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("bogie: error: NUMBA_THREADING_LAYER='tbb': numba could not load") and len(err.splitlines()) == 1
+    # another ValueError is not taken for it
+    args._run = lambda a: (_ for _ in ()).throw(ValueError("something else"))
+    with pytest.raises(ValueError, match="something else"):
+        cli.main(["modes"])
+
+
+def test_a_figure_interrupted_while_written_leaves_nothing_under_its_name(tmp_path, monkeypatch):
+    # figures were written in place: a signal or a full disk left a truncated PNG that the next run
+    # refused as existing (issue 28); now through PATH.partial and a rename, as every other output
+    import matplotlib.figure
+
+    from simulator import plotting
+    from simulator.track.psd import get_psd
+
+    target = tmp_path / "psd.png"
+    real = matplotlib.figure.Figure.savefig
+
+    def interrupted(self, fname, **kw):
+        with open(fname, "wb") as fh:
+            fh.write(b"\x89PNG half")
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", interrupted)
+    eta = np.random.default_rng(1).normal(0.0, 1e-3, (4096, 2))
+    with pytest.raises(KeyboardInterrupt):
+        plotting.plot_track_psd(target, eta, 0.25, get_psd())
+    assert list(tmp_path.iterdir()) == []
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", real)
+    plotting.plot_track_psd(target, eta, 0.25, get_psd())
+    assert target.read_bytes()[:4] == b"\x89PNG" and list(tmp_path.iterdir()) == [target]

@@ -117,6 +117,9 @@ def main(argv: list[str] | None = None) -> int:
         if args.command is None:
             parser.print_help()
             return 2
+        if sys.stdout is None:  # started with stdout closed (`bogie simulate >&-`): print() would drop it
+            raise InputError("standard output is closed: the results are printed there; give it a file or "
+                             "/dev/null")
         threads = os.environ.get("NUMBA_NUM_THREADS")
         if threads is not None and not (threads.strip().isdigit() and int(threads) >= 1):
             # numba reads it on import and raises ValueError there (a traceback, exit 1: issue 28)
@@ -144,6 +147,13 @@ def main(argv: list[str] | None = None) -> int:
         if debug:
             raise
         _print_error("out of memory (the resource estimate did not foresee it); reduce the run")
+        return 2
+    except ValueError as exc:  # numba's, on the first parallel kernel: a layer that does not load
+        if debug or "threading layer" not in str(exc):
+            raise
+        layer = os.environ.get("NUMBA_THREADING_LAYER", "")
+        _print_error(f"NUMBA_THREADING_LAYER={layer!r}: numba could not load that threading layer (install "
+                     "it, or unset the variable so that numba takes one that loads)")
         return 2
     except BrokenPipeError:
         _silence_stdout()
@@ -199,11 +209,12 @@ def console_main() -> int:
         for stream in (sys.stdout, sys.stderr):
             try:
                 stream.flush()
-            except (OSError, ValueError):
+            except (OSError, ValueError, AttributeError):  # (None: a stream closed at the start)
                 pass
         os._exit(code)
     try:
-        sys.stdout.flush()
+        if sys.stdout is not None:
+            sys.stdout.flush()
     except BrokenPipeError:
         _silence_stdout()
     return code

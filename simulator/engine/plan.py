@@ -559,6 +559,8 @@ def plan_run(
     else:
         eff = effective_band(speed, band, None)  # the filter carries every wavelength the grid can
 
+    if track_method != "measured":
+        _check_band_power(psd, speed, eff)
     track = TrackPlan(track_method, psd, spectral, measured if track_method == "measured" else None, amplitudes,
                       lam_band, coarse if spectral is not None else 1)
     from simulator.engine._kernels import LANES
@@ -580,6 +582,28 @@ def plan_run(
         sigma_min=sigma_min, allow_unstable=allow_unstable, notes=tuple(notes), scenario=scenario,
         contact=contact, welch_q=int(welch_decimation or 0), input_rows=tuple(input_rows),
     )
+
+
+#: The largest r.m.s. track alignment [m] in a run's band that a run accepts: a track's is millimetres
+#: (ORE B176 high: 0.68 mm in D1, 1.1 mm in D2); a metre is far beyond any flange clearance, and beyond the
+#: largest table values the statistics' sums of squares (of fourth powers, for the standard errors) overflow.
+MAX_TRACK_RMS_M = 1.0
+
+
+def _check_band_power(psd, speed: float, band_hz) -> None:
+    """Refuse, in one line, a spectrum with no power in the run's band (every output would be zero and
+    every ratio NaN) or with more than :data:`MAX_TRACK_RMS_M` r.m.s. there."""
+    W = (2 * math.pi * band_hz[0] / speed, 2 * math.pi * band_hz[1] / speed)
+    var = float(psd.variance(*W))
+    where = (f"the run's band {band_hz[0]:.4g}-{band_hz[1]:.4g} Hz (wavelengths "
+             f"{speed / band_hz[1]:.4g}-{(speed / band_hz[0]) if band_hz[0] > 0 else math.inf:.4g} m at "
+             f"{speed * 3.6:.6g} km/h)")
+    if not var > 0:
+        raise InputError(f"track spectrum {psd.name!r} has no power in {where}: every output would be zero; "
+                         "give a spectrum with power there, or another band")
+    if not math.sqrt(var) <= MAX_TRACK_RMS_M:
+        raise InputError(f"track spectrum {psd.name!r} has an r.m.s. alignment of {math.sqrt(var):.3g} m in "
+                         f"{where}; at most {MAX_TRACK_RMS_M:g} m is accepted (a track's is millimetres)")
 
 
 class UnreadProfile:

@@ -206,14 +206,24 @@ def _read_csv(text: str, source: str, kind: str) -> Profile:
     return Profile(a[:, 0], a[:, 1], kind, source)
 
 
-def write_profile_csv(path, profile: Profile) -> None:
-    """Write a profile as CSV in mm (the reader's format), with a comment naming its source and frame."""
-    with open(path, "w", encoding="utf-8") as f:
-        f.write(f"# {profile.kind} profile from {profile.source}\n")
-        f.write("# frame: y + towards the field side, z + downwards\n")
-        f.write("y_mm,z_mm\n")
-        for y, z in zip(profile.y, profile.z):
-            f.write(f"{y * 1e3:.9g},{z * 1e3:.9g}\n")
+def write_profile_csv(path, profile: Profile, force: bool = True) -> None:
+    """Write a profile as CSV in mm (the reader's format), with a comment naming its source and frame;
+    through ``PATH.partial`` and a rename (:class:`simulator.io.files.PartialFile`; ``force``: replace
+    an existing file)."""
+    from simulator.io.files import PartialFile
+
+    target = PartialFile(path, force=force, what="profile", resumable=False)
+    try:
+        with open(target.partial, "w", encoding="utf-8") as f:
+            f.write(f"# {profile.kind} profile from {profile.source}\n")
+            f.write("# frame: y + towards the field side, z + downwards\n")
+            f.write("y_mm,z_mm\n")
+            for y, z in zip(profile.y, profile.z):
+                f.write(f"{y * 1e3:.9g},{z * 1e3:.9g}\n")
+    except BaseException:
+        target.abort(keep=False)
+        raise
+    target.commit()
 
 
 def with_profiles(contact):
