@@ -212,7 +212,7 @@ def test_assess_json_and_file(tmp_path, drawn):
 
     out = tmp_path / "a.h5"
     code, text, err = _cli("assess", "--speeds", "150:270:60", "--realisations", "4", "--duration", "20",
-                           "--method", "normal", "--json", "--out", str(out))
+                           "--assessment", "normal", "--json", "--out", str(out))
     assert code == 0, err
     d = json.loads(text)
     p150, p210, p270 = d["points"]
@@ -243,7 +243,10 @@ def test_assess_json_and_file(tmp_path, drawn):
     (["--speeds", "100:100:10", "--duration", "9"], "longer than the assessed record"),  # after the run: edges
     (["--speeds", "260:300:10"], "below the linear critical speed"),
     (["--set", "assessment.alpha=1.5"], "assessment.alpha"),
-    (["--method", "fast"], "invalid choice"),
+    (["--assessment", "fast"], "invalid choice"),
+    (["--method", "fast"], "simulation.method = 'fast' is out of range; expected one of rk4, exact"),
+    # the integrator's old name here (issue 28: --method is the integrator in every command)
+    (["--integrator", "exact"], "the integrator is --method (rk4|exact), as in every command"),
     (["--speeds", "200:100:10"], "does not lead from"),
     (["--out", "a.csv"], "must end in .h5"),
 ])

@@ -351,3 +351,54 @@ def test_a_figure_interrupted_while_written_leaves_nothing_under_its_name(tmp_pa
     monkeypatch.setattr(matplotlib.figure.Figure, "savefig", real)
     plotting.plot_track_psd(target, eta, 0.25, get_psd())
     assert target.read_bytes()[:4] == b"\x89PNG" and list(tmp_path.iterdir()) == [target]
+
+
+@pytest.mark.parametrize("kind", ["psd", "measured", "profile"])
+def test_a_number_with_an_underscore_is_not_a_number(kind, tmp_path):
+    # Python's float() reads '1_0e-5' as 1e-4 (digit grouping for code); a data file's cell is refused
+    # (issue 28), and the same file without the underscore reads
+    from simulator.errors import InputError
+    from simulator.io.measured import read_measured
+    from simulator.io.profiles import read_profile
+    from simulator.io.psd_table import read_psd_table
+
+    path = tmp_path / "f.csv"
+    text = {"psd": "# convention = paper\nwavenumber_rad_m,psd_m2_per_rad_m\n0.01,1_0e-7\n10,1e-7\n",
+            "measured": "x_m,eta_m\n0,0\n1,1_0e-5\n2,0\n3,0\n",
+            "profile": "y_mm,z_mm\n" + "".join(f"{y},{'1_0' if y == 2 else 0}\n" for y in range(-30, 31))}[kind]
+    read = {"psd": read_psd_table, "measured": read_measured, "profile": lambda p: read_profile(p, "wheel")}[kind]
+    path.write_text(text)
+    with pytest.raises(InputError, match="1_0"):
+        read(path)
+    path.write_text(text.replace("1_0", "10"))
+    read(path)
+
+
+def test_a_second_writer_is_told_the_first_is_writing_not_that_it_was_interrupted(tmp_path):
+    # the second process saw "an interrupted run" while the first still wrote (issue 28)
+    from simulator.errors import InputError
+    from simulator.io.files import PartialFile
+
+    first = PartialFile(tmp_path / "r.h5", what="run")
+    with pytest.raises(InputError, match="is being written by another bogie process"):
+        PartialFile(tmp_path / "r.h5", what="run")
+    first.abort(keep=True)  # now it is an interrupted run
+    with pytest.raises(InputError, match="an interrupted run"):
+        PartialFile(tmp_path / "r.h5", what="run")
+
+
+def test_a_full_disk_under_stdout_names_standard_output(monkeypatch, capsys):
+    # `bogie modes > /dev/full` said "cannot write: No space left on device", naming no file (issue 28)
+    import errno
+    import io
+    import sys
+
+    class Full(io.StringIO):
+        def write(self, s):
+            raise OSError(errno.ENOSPC, "No space left on device")
+
+    capsys.readouterr()
+    monkeypatch.setattr(sys, "stdout", Full())
+    assert main(["modes"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == "bogie: error: cannot write the results to standard output: No space left on device"

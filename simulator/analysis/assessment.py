@@ -122,7 +122,7 @@ def criterion_outputs(params, method: str) -> tuple:
     names = tuple(p.name for p in model.points if kinds.get(p.body) == "frame" and p.location in ("front", "rear"))
     if not names:
         raise InputError(f"vehicle {model.vehicle.name!r} has no frame acceleration points located 'front' or "
-                         "'rear': the simplified method has no signal (use --method normal)")
+                         "'rear': the simplified method has no signal (use --assessment normal)")
     return names
 
 

@@ -68,7 +68,7 @@ EXAMPLES = {
     "export": "bogie export run.h5 --channels rear,eta_rear --realisations 0:10 --time 10:20 --decimate 5 --out rear.csv",
     "sweep": "bogie sweep scenarios/y32-kx-sweep-200kmh.toml --monte-carlo --realisations 32 --out kx.h5",
     "bifurcation": "bogie bifurcation --nonlinear --speeds 150:300:10 --out bif.h5",
-    "assess": "bogie assess --speeds 100:250:10 --method both --level high --out assess.h5",
+    "assess": "bogie assess --speeds 100:250:10 --assessment both --level high --out assess.h5",
     "comfort": "bogie comfort coach-y32-200kmh --speeds 160:250:45 --duration 300 --json --plot comfort.png",
     "contact-geometry": "bogie contact-geometry --json --plot cg.png   (or: --wheel my.prw --rail my.csv --gauge-mm 1437)",
     "figures": "bogie figures --out figures/ --format pdf --monte-carlo",

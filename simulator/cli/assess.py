@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import argparse
+
 from simulator.cli.common import common_options, emit, parse_speeds, resolved_scenario, simulation_options
 from simulator.io.files import FIGURE_FORMATS
 
@@ -10,12 +12,14 @@ def register(sub, name):
     p = sub.add_parser(name, help="running-stability assessment (EN 14363 as recalled): band-passed sliding r.m.s. "
                                   "of the frame acceleration and the guiding force against their limits, per speed")
     common_options(p, speed=False, out=False)
-    simulation_options(p, integrator="--integrator", outputs=False, allow_unstable=False)
+    simulation_options(p, outputs=False, allow_unstable=False)
     p.add_argument("--speeds", default="100:250:10", metavar="START:STOP:STEP",
                    help="speeds in km/h, inclusive (default 100:250:10)")
-    p.add_argument("--method", dest="assessment", choices=("simplified", "normal", "both"), default="both",
-                   help="simplified: frame acceleration above the wheelsets; normal: guiding force Sigma Y; both "
-                        "(default)")
+    p.add_argument("--assessment", dest="assessment", choices=("simplified", "normal", "both"), default="both",
+                   help="the EN 14363 method: simplified, frame acceleration above the wheelsets; normal, guiding "
+                        "force Sigma Y; both (default)")
+    # (the integrator is --method, as in every command; --integrator was its name here: issue 28)
+    p.add_argument("--integrator", dest="old_integrator", help=argparse.SUPPRESS)
     p.add_argument("--out", metavar="FILE.h5",
                    help="write the sliding-r.m.s. records (format bogie-hunting-assessment) and the figure FILE.png "
                         "(or --format)")
@@ -82,6 +86,9 @@ def run(args) -> int:
     from simulator.errors import InputError
     from simulator.io.files import check_output_path
 
+    if args.old_integrator is not None:
+        raise InputError(f"--integrator {args.old_integrator!r}: the integrator is --method (rk4|exact), as in every "
+                         "command; the EN 14363 method is --assessment (simplified|normal|both)")
     s = resolved_scenario(args)
     speeds = parse_speeds(args.speeds)
     fig = None

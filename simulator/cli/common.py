@@ -65,22 +65,24 @@ def set_help(parser, option: str, text: str) -> None:
 
 def emit(args: argparse.Namespace, payload: dict, table: str) -> None:
     """Print the JSON payload (``--json``) or the human-readable table."""
-    if args.json:
-        print(json.dumps(payload, indent=2, allow_nan=True))
-    else:
-        print(table)
+    import sys
+
+    try:
+        print(json.dumps(payload, indent=2, allow_nan=True) if args.json else table)
+        sys.stdout.flush()
+    except BrokenPipeError:
+        raise  # a closed pipe (`| head`) is a normal end of output
+    except OSError as exc:  # a full disk under a redirection: say where the write failed (issue 28)
+        raise InputError(f"cannot write the results to standard output: {exc.strerror or exc}") from None
 
 
-def simulation_options(p, *, integrator: str = "--method", outputs: bool = True, allow_unstable: bool = True) -> None:
-    """Options shared by the commands that run ensembles (simulate, validate, sweep, assess).
-
-    ``integrator`` names the option of ``simulation.method`` (``bogie assess``, whose
-    ``--method`` is the assessment method, calls it ``--integrator``).
-    """
+def simulation_options(p, *, outputs: bool = True, allow_unstable: bool = True) -> None:
+    """Options shared by the commands that run ensembles (simulate, validate, sweep, assess); the
+    integrator (``simulation.method``) is ``--method`` in every one."""
     p.add_argument("--realisations", type=int, metavar="N", help="ensemble size (simulation.realisations)")
     p.add_argument("--duration", type=float, metavar="SECONDS", help="recorded duration (simulation.duration_s)")
     p.add_argument("--seed", type=int, metavar="N", help="root seed (simulation.seed)")
-    p.add_argument(integrator, dest="integrator", metavar="rk4|exact", help="integrator (simulation.method)")
+    p.add_argument("--method", dest="integrator", metavar="rk4|exact", help="integrator (simulation.method)")
     p.add_argument("--dt", type=float, metavar="SECONDS", help="time step (default: automatic, 0.1 %% PSD error)")
     p.add_argument("--warm-up", type=float, metavar="SECONDS", help="discarded transient (default: from the eigenvalues)")
     p.add_argument("--threads", type=int, metavar="N", help="numba threads (default: all cores)")

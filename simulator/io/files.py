@@ -136,10 +136,29 @@ class PartialFile:
             self.resumed = True
             return
         if self.partial.exists() and not force:
+            if self._held_elsewhere():  # not an interrupted run: one still being written (issue 28)
+                raise InputError(f"{str(self.partial)!r} is being written by another bogie process; wait for it "
+                                 "to finish or stop it first")
             how = "continue it with --resume or start again with --force" if resumable else \
                 "remove it or start again with --force"
             raise InputError(f"{str(self.partial)!r} exists (an interrupted {what}); {how}")
         self._lock()
+
+    def _held_elsewhere(self) -> bool:
+        """Whether another process holds the lock of an existing PATH.partial (probed, not taken)."""
+        if fcntl is None:
+            return False
+        try:
+            fd = os.open(self.partial, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0))
+        except OSError:
+            return False
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError as exc:
+            return exc.errno in (errno.EWOULDBLOCK, errno.EAGAIN, errno.EACCES)
+        finally:
+            os.close(fd)  # (releases the probe's lock, if it got one)
+        return False
 
     def _lock(self) -> None:
         """Open (without truncating) and lock PATH.partial; refuse when another process holds it."""

@@ -11,6 +11,7 @@ import numpy as np
 
 from simulator.errors import InputError
 from simulator.io import h5
+from simulator.io.tabular import text_number
 from simulator.track.measured import MeasuredProfile, check_measured
 
 
@@ -42,7 +43,7 @@ def read_measured(path: str | Path, dataset: str | None = None, max_gap_m: float
         if not header_seen:
             header_seen = True
             try:
-                [float(v) for v in s.split(",")[:2]]
+                [text_number(v) for v in s.split(",")[:2]]
             except ValueError:
                 continue  # the header line
         rows.append((n, s.split(",")))
@@ -53,7 +54,7 @@ def read_measured(path: str | Path, dataset: str | None = None, max_gap_m: float
         if len(cells) < 2:
             raise InputError(f"{src}: line {n}: expected two comma-separated columns x_m,eta_m")
         try:
-            xs[i], es[i] = float(cells[0]), float(cells[1])
+            xs[i], es[i] = text_number(cells[0]), text_number(cells[1])
         except ValueError:
             raise InputError(f"{src}: line {n}: {','.join(cells[:2])!r} is not two numbers") from None
     lines_of_rows = np.array([n for n, _ in rows])

@@ -28,6 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from simulator.errors import InputError
+from simulator.io.tabular import text_number
 
 #: The packaged profiles of the Manchester Contact Benchmark (NOTICE.md beside them).
 SHIPPED_DIR = Path(__file__).resolve().parent.parent / "data" / "profiles"
@@ -118,7 +119,7 @@ def _number(block: str, name: str, source: str, default: float) -> float:
     if v is None:
         return default
     try:
-        return float(v)
+        return text_number(v)
     except ValueError:
         raise InputError(f"{source}: {name} = {v!r} is not a number") from None
 
@@ -160,7 +161,7 @@ def _read_simpack(text: str, source: str, kind: str | None) -> Profile:
             continue
         parts = line.replace(",", " ").split()
         try:
-            values = [float(v) for v in parts]
+            values = [text_number(v) for v in parts]
         except ValueError:
             raise InputError(f"{source}, line {start + k}: {line[:40]!r} is not a row of numbers") from None
         if len(values) not in (2, 3):
@@ -194,7 +195,7 @@ def _read_csv(text: str, source: str, kind: str) -> Profile:
     for i, ln in lines[1:]:
         parts = ln.split(",")
         try:
-            values = [float(v) for v in parts]
+            values = [text_number(v) for v in parts]
         except ValueError:
             raise InputError(f"{source}, line {i}: {ln[:40]!r} is not two numbers y, z") from None
         if len(values) != 2:

@@ -30,6 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from simulator.errors import InputError
+from simulator.io.tabular import text_number
 from simulator.track.psd import CONVENTIONS
 
 #: The header line the file must have.
@@ -68,7 +69,7 @@ def _row(cells: list[str], n: int, src: str) -> tuple[float, float]:
         raise InputError(f"{src}: line {n}: expected two comma-separated columns {','.join(HEADER)}, "
                          f"found {len(cells)}")
     try:
-        W, S = float(cells[0]), float(cells[1])
+        W, S = text_number(cells[0]), text_number(cells[1])
     except ValueError:
         raise InputError(f"{src}: line {n}: {','.join(cells)!r} is not two numbers") from None
     if not (math.isfinite(W) and W > 0):

@@ -36,3 +36,14 @@ def write_csv(path: str | Path, columns: Mapping[str, np.ndarray], meta: Mapping
         target.abort(keep=False)
         raise
     return target.commit()
+
+
+def text_number(cell: str) -> float:
+    """A number of a text file (CSV, profile): Python's float() without its extensions for code.
+
+    ``float`` reads ``1_0e-5`` as 1e-4 (digit grouping for source code, not data): a cell with an
+    underscore raises ValueError, so that a reader refuses it as "not a number" (issue 28).
+    """
+    if "_" in cell:
+        raise ValueError(f"could not convert string to float: {cell!r}")
+    return float(cell)
