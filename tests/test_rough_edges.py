@@ -402,3 +402,21 @@ def test_a_full_disk_under_stdout_names_standard_output(monkeypatch, capsys):
     assert main(["modes"]) == 2
     err = capsys.readouterr().err.strip()
     assert err == "bogie: error: cannot write the results to standard output: No space left on device"
+
+
+def test_a_record_shorter_than_half_a_period_of_the_band_s_lowest_frequency_warns(capsys):
+    # issue 28: `--duration 0.05` ran without a word. The smoke scenario's 4 s record spans 0.96 of a
+    # period of its band's lowest frequency (0.241 Hz: 200 m at 200 km/h) and does not warn; 0.05 s
+    # does (the band's lowest frequency, from the shorter run's track period, is in the JSON)
+    import json
+
+    def run(*argv):
+        assert main(["simulate", "smoke", "--realisations", "4", "--json", "--quiet", *argv]) == 0
+        d = json.loads(capsys.readouterr().out)
+        return d["band_hz"][0], d["duration_s"], [w for w in d["warnings"] if "half a period" in w]
+
+    f_lo, T, w = run()
+    assert T * f_lo > 0.5 and w == []
+    f_lo, T, w = run("--duration", "0.05")
+    assert T * f_lo < 0.5 and len(w) == 1
+    assert f"lowest frequency {f_lo:.3g} Hz ({0.5 / f_lo:.3g} s)" in w[0] and f"at least {1 / f_lo:.3g} s" in w[0]

@@ -577,7 +577,21 @@ def validity_warnings(plan: RunPlan, max_y: float, max_creep: float,
     if math.isfinite(limit) and max_creep > limit:
         warnings.append(f"largest lateral creepage {max_creep:.3g} exceeds the adhesion limit mu/kappa = "
                         f"{limit:.3g} (mu = {friction:g}): creep forces would saturate")
+    warnings += record_length_warnings(plan)
     return warnings
+
+
+def record_length_warnings(plan: RunPlan) -> list[str]:
+    """A record shorter than half a period of its band's lowest frequency (issue 28): each realisation
+    then sees less than half a cycle of the band's slowest content, and its r.m.s. scatters between
+    realisations far more than a longer record's."""
+    f_lo = float(plan.effective_band_hz[0])
+    duration = plan.n_record * plan.dt
+    if not (f_lo > 0 and duration * f_lo < 0.5):
+        return []
+    return [f"the record ({duration:.3g} s) is shorter than half a period of the band's lowest frequency "
+            f"{f_lo:.3g} Hz ({0.5 / f_lo:.3g} s): each realisation sees less than half a cycle of the band's "
+            f"slowest content and its r.m.s. scatters widely; record at least {1 / f_lo:.3g} s"]
 
 
 def run_ensemble(
