@@ -420,3 +420,29 @@ def test_a_record_shorter_than_half_a_period_of_the_band_s_lowest_frequency_warn
     f_lo, T, w = run("--duration", "0.05")
     assert T * f_lo < 0.5 and len(w) == 1
     assert f"lowest frequency {f_lo:.3g} Hz ({0.5 / f_lo:.3g} s)" in w[0] and f"at least {1 / f_lo:.3g} s" in w[0]
+
+
+def test_a_validation_near_v_c_fails_where_the_expectation_leaves_eq_18(capsys):
+    # issue 28: `validate --speed 258.85` passed with sim / eq. (18) = 0.023: only the discrete
+    # expectation was compared. Measured at 258 km/h (V_c = 258.85): expectation / eq. (18) - 1 = -4.2 %
+    # with a 20 s record (the harmonics 1/(20 s V) apart miss the peak), -0.15 % with 100 s: the
+    # first fails saying so, the second passes the model check (tolerance 1 %, MODEL_TOLERANCE)
+    import json
+
+    from simulator.analysis.validation import MODEL_TOLERANCE
+
+    def run(duration):
+        code = main(["validate", "--speed", "258", "--realisations", "4", "--duration", duration, "--json",
+                     "--quiet"])
+        return code, json.loads(capsys.readouterr().out)
+
+    code, d = run("20")
+    gaps = [c["expected_vs_predicted"] for c in d["outputs"].values()]
+    assert code == 1 and not d["passed"] and d["model_tolerance"] == MODEL_TOLERANCE == 0.01
+    assert all(-0.05 < g < -0.035 for g in gaps) and not any(c["model_passed"] for c in d["outputs"].values())
+    code, d = run("100")
+    assert all(abs(c["expected_vs_predicted"]) < 0.005 and c["model_passed"] for c in d["outputs"].values())
+    # and the text says why
+    assert main(["validate", "--speed", "258", "--realisations", "4", "--duration", "20"]) == 1
+    out = capsys.readouterr().out
+    assert "part by -4.2 % (centre, front, rear; more than the 1 % accepted)" in out and out.rstrip().endswith("FAILED")

@@ -87,6 +87,15 @@ def rms_criterion(mean_square: np.ndarray, expected: np.ndarray):
     return rms, se, q, ok
 
 
+#: The largest relative difference between a run's exact expected r.m.s. (its discrete scheme and the
+#: track's harmonics) and eq. (18)'s frequency-domain r.m.s. that a validation accepts. The automatic step
+#: keeps it under 1e-4 (measured: 3e-6 at 200 km/h, 3e-5 at 250, 9e-5 on a filter track); near V_c the
+#: response's peak narrows below the harmonics' spacing and they part (258 km/h, V_c = 258.85: 4.2 % with
+#: a 20 s record, 0.15 % with 100 s, < 5e-5 with 400 s; a smaller step changes nothing): the ensemble
+#: then validates the discretised run, not eq. (18), and the validation fails saying so.
+MODEL_TOLERANCE = 0.01
+
+
 @dataclasses.dataclass(frozen=True)
 class ChannelCheck:
     """The validation of one output."""
@@ -104,8 +113,19 @@ class ChannelCheck:
     detectable_rms_error: float
 
     @property
+    def model_error(self) -> float:
+        """expected / predicted - 1: the discretised run's exact r.m.s. against eq. (18)'s."""
+        return self.expected / self.predicted - 1.0 if self.predicted else math.nan
+
+    @property
+    def model_passed(self) -> bool:
+        """Whether the run's discrete expectation is eq. (18)'s to :data:`MODEL_TOLERANCE` (issue 28: near
+        V_c they part, and an ensemble that matches the former says nothing of the latter)."""
+        return bool(abs(self.model_error) <= MODEL_TOLERANCE) or self.expected == self.predicted
+
+    @property
     def passed(self) -> bool:
-        return self.rms_passed is not False and (self.psd is None or self.psd.passed)
+        return self.rms_passed is not False and (self.psd is None or self.psd.passed) and self.model_passed
 
 
 @dataclasses.dataclass(frozen=True)
@@ -159,6 +179,7 @@ class ValidationReport:
             d = {"simulated": c.simulated, "standard_error": c.standard_error, "predicted": c.predicted,
                  "expected": c.expected, "relative_error": c.relative_error,
                  "rms_limit_standard_errors": c.rms_limit, "rms_passed": c.rms_passed,
+                 "expected_vs_predicted": c.model_error, "model_passed": c.model_passed,
                  "detectable_rms_error": c.detectable_rms_error, "passed": c.passed}
             p = psd_dict(c.psd) or {}
             d.update({"band_fraction_outside": p.get("band_fraction_outside"),
@@ -175,6 +196,7 @@ class ValidationReport:
             "outputs": outputs,
             "inputs": {name: psd_dict(chk) for name, chk in self.inputs},
             "false_alarm_rates": self.false_alarm_rates(),
+            "model_tolerance": MODEL_TOLERANCE,
         }
 
 

@@ -158,6 +158,13 @@ def table(report) -> str:
     if d["realisations"] < 2:
         lines.append("r.m.s. criterion not applicable: one realisation has no standard error (a measured track); "
                      "the PSD criteria decide")
+    parted = {label[n]: c["expected_vs_predicted"] for n, c in d["outputs"].items() if not c["model_passed"]}
+    if parted:  # near V_c: the ensemble matches its discretised run, which is no longer eq. (18)
+        worst = max(parted.values(), key=abs)
+        lines.append(f"the run's exact expectation and eq. (18) part by {100 * worst:+.2g} % ({', '.join(parted)}; "
+                     f"more than the {100 * d['model_tolerance']:g} % accepted): near V_c the response's peak is "
+                     "narrower than the spacing of the track's harmonics, so the ensemble validates the discretised "
+                     "run, not eq. (18); a longer record (closer harmonics) brings them together")
     rates = d["false_alarm_rates"]
     if rates.get("measured_deterministic_amplitudes"):
         m = rates["measured_deterministic_amplitudes"]
