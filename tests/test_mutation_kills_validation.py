@@ -382,7 +382,7 @@ def _check(k, passed):
 
 def _chan(name, unit, k, rms_passed, psd):
     return ChannelCheck(name=name, unit=unit, simulated=1.0 + k, standard_error=0.01 * k, predicted=1.1 * k,
-                        expected=1.2 * k, relative_error=0.001 * k, rms_limit=3.0 + 0.1 * k,
+                        expected=1.1 * k * (1.0 + 0.002 * k), relative_error=0.001 * k, rms_limit=3.0 + 0.1 * k,
                         rms_passed=rms_passed, psd=psd, detectable_rms_error=0.02 * k)
 
 
@@ -405,8 +405,9 @@ def test_as_dict_is_the_json_of_every_field(amplitudes):
                            150.5, np.zeros(2), np.zeros((2, 2)), np.zeros((2, 2)), amplitudes)
     d = rep.as_dict()
     assert list(d) == ["passed", "realisations", "convention", "band_hz", "psd_check_band_hz", "welch",
-                       "rms_acceleration_m_s2", "outputs", "inputs", "false_alarm_rates"]
+                       "rms_acceleration_m_s2", "outputs", "inputs", "false_alarm_rates", "model_tolerance"]
     assert d["passed"] is False and d["realisations"] == 8 and d["convention"] == "one-sided"
+    assert d["model_tolerance"] == 0.01
     assert d["band_hz"] == [0.07, 20.0] and d["psd_check_band_hz"] == [0.5, 20.0]
     assert type(d["band_hz"]) is list and type(d["psd_check_band_hz"]) is list
     assert d["welch"] == {"window": "hann", "overlap": 0.5, "nperseg": 1024, "segments": 9, "nu": 150.5}
@@ -418,6 +419,7 @@ def test_as_dict_is_the_json_of_every_field(amplitudes):
         e = {"simulated": c.simulated, "standard_error": c.standard_error, "predicted": c.predicted,
              "expected": c.expected, "relative_error": c.relative_error,
              "rms_limit_standard_errors": c.rms_limit, "rms_passed": c.rms_passed,
+             "expected_vs_predicted": c.expected / c.predicted - 1.0, "model_passed": c.model_passed,
              "detectable_rms_error": c.detectable_rms_error, "passed": c.passed}
         p = _psd_json(c.psd) if c.psd is not None else None
         e.update({"band_fraction_outside": p and p["band_fraction_outside"],
@@ -617,3 +619,17 @@ def test_peak_frequency_finds_a_peak_the_grid_cannot_see_through_its_mode(monkey
     want = minimize_scalar(lambda x: -mag(x), bounds=(fine[j - 1], fine[j + 1]), method="bounded",
                            options={"xatol": 1e-12}).x
     assert peak_frequency(Y32, 50.0) == pytest.approx(want, abs=4 * math.sqrt(np.finfo(float).eps) * f1)
+
+
+def test_a_channel_whose_expectation_leaves_eq_18_fails():
+    # the model check (issue 28): |expected / predicted - 1| <= MODEL_TOLERANCE = 1 %, on its own
+    from simulator.analysis.validation import MODEL_TOLERANCE
+
+    def chan(expected):
+        return ChannelCheck(name="x", unit="1", simulated=1.0, standard_error=0.01, predicted=1.0, expected=expected,
+                            relative_error=0.0, rms_limit=3.0, rms_passed=True, psd=None, detectable_rms_error=0.04)
+
+    assert MODEL_TOLERANCE == 0.01
+    assert chan(1.0099).passed and chan(0.9901).passed and chan(1.0).model_error == 0.0
+    assert not chan(1.0101).passed and not chan(0.9899).passed and not chan(1.0101).model_passed
+    assert chan(1.0101).model_error == pytest.approx(0.0101, rel=1e-12)

@@ -506,6 +506,47 @@ def test_8_edited_attributes_are_refused(capsys, tmp_path, small_run, edit, frag
     one_line_error(code, err, fragment)
 
 
+@pytest.mark.parametrize("edit, fragment", [
+    # issue 28: each of these turned the recomputation off while the histories were x1.5 (or were
+    # simply not compared); now the attribute is checked against the data, each with the histories x1.5
+    (lambda f: f.attrs.__setitem__("store", "statistics"), "that its attributes (format_version 3, store 'statistics') do not name"),
+    (lambda f: f.attrs.__setitem__("format_version", 1), "that its attributes (format_version 1, store 'histories') do not name"),
+    (lambda f: f.attrs.__setitem__("export_of", "other.h5"), "export_of is set, but not export_selection"),
+])
+def test_8_an_attribute_that_decides_what_is_checked_is_checked(capsys, tmp_path, small_run, edit, fragment):
+    run = _edited(tmp_path, small_run, lambda f: (_scale_histories(f, 1.5), edit(f)))
+    code, _, err = cli(capsys, "validate", run)
+    one_line_error(code, err, fragment)
+
+
+@pytest.mark.parametrize("key", ["rms", "standard_error", "expected", "predicted"])
+def test_8_a_stored_figure_is_derived_again(capsys, tmp_path, small_run, key):
+    # statistics/rms or predicted x2 still "agreed" (issue 28): nothing compared them
+    run = _edited(tmp_path, small_run, lambda f: f["statistics/" + key].__setitem__(
+        Ellipsis, 2 * f["statistics/" + key][()]))
+    code, out, _ = cli(capsys, "validate", run)
+    assert code == 1 and f"INTEGRITY: statistics/{key} differs from its derivation" in out
+
+
+def test_8_an_export_of_the_whole_run_is_recomputed_and_a_selection_is_checked(capsys, tmp_path, small_run):
+    whole, part = tmp_path / "whole.h5", tmp_path / "part.h5"
+    assert main(["export", str(small_run), "--out", str(whole)]) == 0
+    assert main(["export", str(small_run), "--realisations", "0:2", "--out", str(part)]) == 0
+    capsys.readouterr()
+    code, out, _ = cli(capsys, "validate", whole)
+    assert code == 0 and "recomputed from the stored histories; the stored statistics agree" in out
+    code, out, _ = cli(capsys, "validate", part)
+    assert code == 0 and "as stored (an export" in out
+    with h5py.File(whole, "r+") as f:  # the whole export's histories changed: seen
+        _scale_histories(f, 1.5)
+    code, out, _ = cli(capsys, "validate", whole)
+    assert code == 1 and "INTEGRITY" in out
+    with h5py.File(part, "r+") as f:  # a selection claiming another step
+        f.attrs["export_decimate"] = 3
+    code, _, err = cli(capsys, "validate", part)
+    one_line_error(code, err, "is not export_decimate x the source run's step")
+
+
 # 9. One line instead of a traceback ----------------------------------------------------------------------
 
 def test_9_output_paths(capsys, tmp_path):

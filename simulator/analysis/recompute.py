@@ -110,3 +110,39 @@ def compare_statistics(stored: dict, recomputed: dict, dtype: str) -> list[str]:
         if key in stored and int(stored[key]) != int(recomputed[key]):
             problems.append(f"statistics/welch {key[6:]} = {stored[key]} but the histories give {recomputed[key]}")
     return problems
+
+
+#: Relative agreement asked of a stored figure that the plan determines (expected, predicted: the same
+#: code on another machine, BLAS and libm apart).
+PLAN_TOLERANCE = 1e-9
+
+
+def compare_derived(stored: dict, mean_square: np.ndarray, plan) -> list[str]:
+    """The stored ensemble figures (``rms``, ``standard_error`` from the mean squares; ``expected``,
+    ``predicted`` from the plan) that differ from their derivation (one line each; issue 28: a file's
+    ``statistics/rms`` or ``predicted`` x2 still "agreed", since nothing compared them)."""
+    from simulator.engine.ensemble import ensemble_statistics, expected_mean_square, predicted_rms
+
+    rms, se = ensemble_statistics(np.asarray(mean_square, dtype=float))
+    derived = {"rms": (rms, REL_TOLERANCE["float64"]), "standard_error": (se, REL_TOLERANCE["float64"]),
+               "expected": (np.sqrt(expected_mean_square(plan)), PLAN_TOLERANCE),
+               "predicted": (predicted_rms(plan), PLAN_TOLERANCE)}
+    problems = []
+    for key, (want, rel) in derived.items():
+        if key not in stored:
+            continue  # (files of earlier versions lack some)
+        have, want = np.asarray(stored[key], dtype=float), np.asarray(want, dtype=float)
+        if have.shape != want.shape:
+            problems.append(f"statistics/{key} has shape {have.shape}, expected {want.shape}")
+            continue
+        both = np.isfinite(have) & np.isfinite(want)
+        if np.any(np.isfinite(have) != np.isfinite(want)):
+            problems.append(f"statistics/{key} is not finite where its derivation is, or the reverse")
+            continue
+        worst = float(np.max(np.abs(have[both] - want[both]) / np.maximum(np.abs(want[both]), np.finfo(float).tiny),
+                             initial=0.0))
+        if not worst <= rel:
+            what = "the mean squares" if key in ("rms", "standard_error") else "the file's scenario"
+            problems.append(f"statistics/{key} differs from its derivation from {what} by {worst:.3g} relative "
+                            f"(allowed {rel:g})")
+    return problems

@@ -49,7 +49,8 @@ def file_validation(path):
     statistics recomputed from its histories where it stores them (simulator.analysis.recompute)."""
     import dataclasses
 
-    from simulator.analysis.recompute import compare_statistics, has_histories, statistics_from_histories
+    from simulator.analysis.recompute import (compare_derived, compare_statistics, has_histories,
+                                              statistics_from_histories)
     from simulator.analysis.validation import validate
     from simulator.engine.plan import plan_from_scenario
     from simulator.errors import InputError
@@ -64,6 +65,8 @@ def file_validation(path):
         _linear_only(scenario)
         plan = plan_from_scenario(scenario)
         export = "export_of" in runf.metadata  # a selection of a run: its scenario describes the source
+        if export:
+            export = _check_export(path, runf, plan)
         if not export:
             _check_against_scenario(path, runf, plan)
         stored = runf.statistics
@@ -77,6 +80,8 @@ def file_validation(path):
         if stats is not None:
             if "mean_square" in stored:
                 problems = compare_statistics(stored, stats, str(runf.metadata.get("history_dtype", "float64")))
+                # every stored figure validate could be taken to vouch for: derived again
+                problems += compare_derived(stored, stats["mean_square"], plan)
             source = "recomputed from the stored histories" + (" (no statistics group)" if "mean_square" not in stored
                                                                else "; the stored statistics agree" if not problems
                                                                else "; the stored statistics DISAGREE")
@@ -84,6 +89,8 @@ def file_validation(path):
             stats = stored
             if "welch_psd" not in stats:
                 raise InputError(f"{path}: the run file holds neither histories nor Welch statistics to validate")
+            if not export and "mean_square" in stored:
+                problems = compare_derived(stored, stored["mean_square"], plan)
             source = "as stored " + (why or ("(an export: the source run's statistics)" if export else
                                             "(the file holds no histories to recompute them from)"))
         report = validate(plan, stats["mean_square"], stats["welch_frequency"], stats["welch_psd"],
@@ -108,6 +115,34 @@ def _refuse_run_options(args) -> None:
     if given:
         raise InputError(f"{', '.join(given)}: not for a run file ({args.scenario}), which is validated as it was "
                          "run from the scenario stored in it; give a scenario to validate a fresh run")
+
+
+def _check_export(path, runf, plan) -> bool:
+    """An export's attributes against its data and its source's plan (an added ``export_of`` turned the
+    recomputation off: issue 28). True for a selection; False for an export of the whole run (every
+    realisation, step and channel, undecimated): validated as the run it equals."""
+    from simulator.analysis.recompute import has_histories
+    from simulator.errors import InputError
+
+    meta = runf.metadata
+
+    def bad(what):
+        raise InputError(f"{path!r} contradicts itself: {what} (edited or corrupted?)")
+
+    for key in ("export_selection", "export_decimate", "export_time_offset_s"):
+        if key not in meta:
+            bad(f"export_of is set, but not {key}, which every export states")
+    q = meta["export_decimate"]
+    if isinstance(q, bool) or not isinstance(q, int) or q < 1:
+        bad(f"export_decimate = {q!r} is not an integer >= 1")
+    if not abs(runf.dt - q * plan.dt) <= 1e-9 * q * plan.dt:
+        bad(f"dt_s = {runf.dt!r} is not export_decimate x the source run's step {plan.dt!r}")
+    if runf.n_realisations > plan.realisations or runf.n_time > -(-plan.n_record // q):
+        bad(f"{runf.n_realisations} realisations x {runf.n_time} steps: more than its source run's "
+            f"{plan.realisations} x {-(-plan.n_record // q)}")
+    whole = (q == 1 and runf.n_realisations == plan.realisations and runf.n_time == plan.n_record
+             and float(meta["export_time_offset_s"]) == float(runf.time[0]) == 0.0 and has_histories(runf, plan))
+    return not whole
 
 
 def _check_against_scenario(path, runf, plan) -> None:

@@ -89,6 +89,11 @@ def metadata_layout(metadata: dict) -> dict:
     return {"inputs": tuple(inputs), "states": tuple((n, i, u, n) for i, (n, u) in enumerate(zip(names, units)))}
 
 
+#: The groups of a run file that hold histories (:func:`channel_paths`): version 1's accelerations, then
+#: the outputs, the wheelset inputs and the states.
+HISTORY_GROUPS = ("acceleration", "output", "input", "state")
+
+
 def channel_paths(store: str, outputs=None, version: int = RUN_FORMAT_VERSION, *, inputs=INPUT_CHANNELS,
                   states=None) -> dict[str, tuple[str, str]]:
     """Channel name -> (dataset path, units) of the histories a run file of this store holds.
@@ -903,8 +908,31 @@ class Run:
         self.outputs = tuple(self.metadata.get("outputs") or V1_ACCELERATIONS.values())
         store = self.metadata.get("store", "histories")
         self.layout = metadata_layout(self.metadata)
-        self.channels = {n: (p, h5.units_of(f[p], u)) for n, (p, u) in
-                         channel_paths(store, list(self.outputs), self.version, **self.layout).items() if p in f}
+        declared = channel_paths(store, list(self.outputs), self.version, **self.layout)
+        self.channels = {n: (p, h5.units_of(f[p], u)) for n, (p, u) in declared.items() if p in f}
+        self._check_layout({p for p, _ in declared.values()})
+
+    def _check_layout(self, declared: set) -> None:
+        """The histories present against those the attributes (format_version, store, outputs) name: an
+        attribute that decides what validate checks is itself checked against the data (issue 28: an
+        edited ``store = "statistics"`` or ``format_version = 1`` hid the histories from the check)."""
+        present = set()
+        for group in HISTORY_GROUPS:
+            g = self.file.get(group)
+            if isinstance(g, h5py.Group):
+                present |= {f"{group}/{k}" for k, v in g.items()
+                            if isinstance(v, h5py.Dataset) and k not in ("time", "realisation")}  # (its scales)
+        extra = sorted(present - declared)
+        if extra:
+            raise InputError(f"{str(self.path)!r} contradicts itself: it holds histories ({', '.join(extra[:3])}"
+                             f"{', ...' if len(extra) > 3 else ''}) that its attributes (format_version "
+                             f"{self.version}, store {self.metadata.get('store', 'histories')!r}) do not name "
+                             "(edited or corrupted?)")
+        missing = sorted(declared - present)
+        if missing and "export_of" not in self.metadata:  # (an export holds the channels it selected)
+            raise InputError(f"{str(self.path)!r} contradicts itself: its attributes (format_version {self.version}, "
+                             f"store {self.metadata.get('store', 'histories')!r}) name histories it does not hold "
+                             f"({', '.join(missing[:3])}{', ...' if len(missing) > 3 else ''}) (edited or corrupted?)")
 
     # -------------------------------------------------------------- access
 
