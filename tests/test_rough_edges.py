@@ -446,3 +446,33 @@ def test_a_validation_near_v_c_fails_where_the_expectation_leaves_eq_18(capsys):
     assert main(["validate", "--speed", "258", "--realisations", "4", "--duration", "20"]) == 1
     out = capsys.readouterr().out
     assert "part by -4.2 % (centre, front, rear; more than the 1 % accepted)" in out and out.rstrip().endswith("FAILED")
+
+
+def test_validate_prints_one_json_shape_in_all_three_forms(tmp_path, capsys):
+    # issue 28: `validate SCENARIO`, `validate RUN.h5` and `validate --speeds` printed three shapes
+    import json
+
+    run = tmp_path / "r.h5"
+    assert main(["simulate", "smoke", "--realisations", "4", "--out", str(run), "--quiet"]) == 0
+    capsys.readouterr()
+    shapes = {}
+    for kind, argv in (("scenario", ["smoke", "--realisations", "4"]), ("run_file", [str(run)]),
+                       ("speeds", ["smoke", "--realisations", "4", "--speeds", "150:200:50"])):
+        assert main(["validate", *argv, "--json", "--quiet"]) == 0
+        shapes[kind] = json.loads(capsys.readouterr().out)
+    common = {"kind", "passed", "convention", "critical_speed_km_h", "skipped_km_h", "statistics_source",
+              "integrity_problems", "points"}
+    point_keys = None
+    for kind, d in shapes.items():
+        assert common <= set(d) and d["kind"] == kind and d["passed"] is True
+        assert d["critical_speed_km_h"] == pytest.approx(258.85, abs=0.01)  # the Y32's V_c (paper, section 4)
+        for p in d["points"]:
+            assert list(p)[0] == "speed_km_h" and p["passed"] is True
+            point_keys = point_keys or set(p)
+            assert set(p) == point_keys
+    assert [p["speed_km_h"] for p in shapes["speeds"]["points"]] == [150.0, 200.0]
+    assert [p["speed_km_h"] for p in shapes["scenario"]["points"]] == [pytest.approx(200.0)]
+    assert shapes["run_file"]["statistics_source"].startswith("recomputed from the stored histories")
+    assert shapes["scenario"]["statistics_source"] is None and shapes["speeds"]["integrity_problems"] == []
+    # a single validation keeps its point's report at the top level too
+    assert shapes["scenario"]["outputs"] == shapes["scenario"]["points"][0]["outputs"]

@@ -211,6 +211,23 @@ def table(report) -> str:
     return "\n".join(lines)
 
 
+def validation_json(kind: str, points: list, *, passed: bool, convention: str, critical_speed_km_h: float,
+                    skipped_km_h=(), statistics_source=None, integrity_problems=()) -> dict:
+    """The one JSON shape of ``bogie validate`` (issue 28: a scenario, a run file and ``--speeds`` printed three):
+    ``kind`` ("scenario", "run_file", "speeds"), ``passed``, ``convention``, ``critical_speed_km_h``,
+    ``skipped_km_h``, ``statistics_source`` and ``integrity_problems`` (a run file's; null and [] otherwise)
+    and ``points``, one validation report per speed (``speed_km_h`` first). A single validation also
+    keeps its one point's report, and its run's summary, at the top level."""
+    return {"kind": kind, "passed": bool(passed), "convention": convention,
+            "critical_speed_km_h": float(critical_speed_km_h), "skipped_km_h": list(skipped_km_h),
+            "statistics_source": statistics_source, "integrity_problems": list(integrity_problems),
+            "points": points}
+
+
+def _point(speed_km_h: float, report) -> dict:
+    return {"speed_km_h": float(speed_km_h), **report.as_dict()}
+
+
 def run(args) -> int:
     from pathlib import Path
 
@@ -222,9 +239,10 @@ def run(args) -> int:
     if args.scenario and Path(args.scenario).suffix.lower() in (".h5", ".hdf5"):
         _refuse_run_options(args)
         plan, report, problems, source = file_validation(args.scenario)
-        payload = {**report.as_dict(), "statistics_source": source, "integrity_problems": problems}
-        if problems:
-            payload["passed"] = False
+        payload = {**report.as_dict(), **validation_json(
+            "run_file", [_point(plan.speed * 3.6, report)], passed=report.passed and not problems,
+            convention=report.convention, critical_speed_km_h=plan.critical_speed * 3.6,
+            statistics_source=source, integrity_problems=problems)}
         text = table(report) + f"\nstatistics {source}"
         if args.report:
             from simulator.plotting import plot_validation
@@ -240,7 +258,9 @@ def run(args) -> int:
         return _speed_sweep(args)
     scenario = resolved_scenario(args)
     plan, result, report = fresh_validation(args, scenario, getattr(args, "out", None))
-    payload = {**result.as_dict(), **report.as_dict()}
+    payload = {**result.as_dict(), **report.as_dict(), **validation_json(
+        "scenario", [_point(plan.speed * 3.6, report)], passed=report.passed, convention=report.convention,
+        critical_speed_km_h=plan.critical_speed * 3.6)}
     text = table(report)
     if args.report:
         from simulator.plotting import plot_validation
@@ -270,12 +290,10 @@ def _speed_sweep(args) -> int:
             continue
         s = base.with_overrides({"speed_km_h": v})
         _, result, report = fresh_validation(args, s)
-        d = report.as_dict()
         all_passed &= report.passed
-        rows.append({"speed_km_h": v, "passed": report.passed, "rms_acceleration_m_s2": d["rms_acceleration_m_s2"],
-                     "outputs": d["outputs"]})
-    payload = {"critical_speed_km_h": vc, "skipped_km_h": skipped, "points": rows, "passed": all_passed,
-               "convention": base["track.convention"]}
+        rows.append(_point(v, report))
+    payload = validation_json("speeds", rows, passed=all_passed, convention=base["track.convention"],
+                              critical_speed_km_h=vc, skipped_km_h=skipped)
     if args.report:
         from simulator.plotting import plot_speed_validation
 
