@@ -25,8 +25,9 @@ def drawn(monkeypatch):
     save = matplotlib.figure.Figure.savefig
 
     def savefig(fig, fname, *args, **kwargs):
-        seen[pathlib.Path(fname).name] = [(np.asarray(line.get_xdata(), float), np.asarray(line.get_ydata(), float))
-                                          for ax in fig.axes for line in ax.get_lines()]
+        name = pathlib.Path(fname).name.removesuffix(".partial")  # (written as NAME.partial, then renamed)
+        seen[name] = [(np.asarray(line.get_xdata(), float), np.asarray(line.get_ydata(), float))
+                      for ax in fig.axes for line in ax.get_lines()]
         return save(fig, fname, *args, **kwargs)
 
     monkeypatch.setattr(matplotlib.figure.Figure, "savefig", savefig)
