@@ -112,9 +112,11 @@ def compare_statistics(stored: dict, recomputed: dict, dtype: str) -> list[str]:
     return problems
 
 
-#: Relative agreement asked of a stored figure that the plan determines (expected, predicted: the same
-#: code on another machine, BLAS and libm apart).
-PLAN_TOLERANCE = 1e-9
+#: Relative agreement asked of a stored figure that the plan determines (expected, predicted), derived
+#: again by this version's code: files of earlier versions computed them otherwise (the interpolated
+#: track's gain and images moved the expected r.m.s. by 3e-6, issue 14; tests/data/run_v1.h5 differs by
+#: 2.3e-6), so 1e-4; an edit that changes what a reader concludes (x2, +10 %) is far beyond it.
+PLAN_TOLERANCE = 1e-4
 
 
 def compare_derived(stored: dict, mean_square: np.ndarray, plan) -> list[str]:
