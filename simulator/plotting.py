@@ -326,9 +326,10 @@ def plot_root_locus(path, data, title: bool = False) -> Path:
     return _save(fig, path)
 
 
-def plot_paper_figures(directory, figures: dict, fmt: str = "png", title: bool = False) -> list[Path]:
+def plot_paper_figures(directory, figures: dict, fmt: str = "png", title: bool = False, progress=None) -> list[Path]:
     """Draw every figure of :func:`simulator.analysis.figures.paper_figures` into ``directory`` as KEY.FMT
-    (``fmt`` one of :data:`FORMATS`; ``title``: with the titles and captions)."""
+    (``fmt`` one of :data:`FORMATS`; ``title``: with the titles and captions; ``progress(done, total)``
+    after each file)."""
     from simulator.analysis.figures import RootLocusData
 
     out = Path(directory)
@@ -337,6 +338,8 @@ def plot_paper_figures(directory, figures: dict, fmt: str = "png", title: bool =
     for key, data in figures.items():
         draw = plot_root_locus if isinstance(data, RootLocusData) else plot_figure_data
         paths.append(draw(out / f"{key}.{fmt}", data, title=title))
+        if progress is not None:
+            progress(len(paths), len(figures))
     return paths
 
 

@@ -476,3 +476,48 @@ def test_validate_prints_one_json_shape_in_all_three_forms(tmp_path, capsys):
     assert shapes["scenario"]["statistics_source"] is None and shapes["speeds"]["integrity_problems"] == []
     # a single validation keeps its point's report at the top level too
     assert shapes["scenario"]["outputs"] == shapes["scenario"]["points"][0]["outputs"]
+
+
+def test_figures_show_progress_while_they_compute_and_draw(tmp_path, monkeypatch):
+    # issue 28: `bogie figures` ran 7 s without a word; now a bar while the 11 figures are computed and
+    # one while they are drawn, each reaching its total (the bars' updates recorded through tqdm)
+    import sys
+
+    import tqdm
+
+    seen = []
+
+    class Recorder(tqdm.tqdm):
+        def refresh(self, *a, **k):
+            seen.append((self.desc, self.n, self.total))
+            return super().refresh(*a, **k)
+
+    monkeypatch.setattr(tqdm, "tqdm", Recorder)
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True)
+    assert main(["figures", "--out", str(tmp_path / "f"), "--points", "2"]) == 0
+    for desc in ("computing figures", "drawing figures"):
+        mine = [(n, t) for d, n, t in seen if d == desc]
+        assert mine and mine[-1] == (11, 11) and [n for n, _ in mine] == sorted(n for n, _ in mine), desc
+    assert len(list((tmp_path / "f").iterdir())) == 11
+
+
+def test_a_distributed_run_says_when_its_workers_had_nothing_to_do():
+    # issue 28: 16 realisations make one task; `simulate --local-cluster 2` said "1 tasks on 2 workers"
+    from simulator.workflows.distributed import ExecutionReport
+
+    one = ExecutionReport(tasks=1, workers=2, worker_pids={11}).summary()
+    assert one.startswith("distributed: 1 task on 2 workers (1 worker process ran tasks); fewer tasks than "
+                          "workers, so 1 worker had nothing to do and nothing ran in parallel")
+    three = ExecutionReport(tasks=3, workers=4, worker_pids={1, 2, 3}).summary()
+    assert "so 1 worker had nothing to do (a task" in three and "nothing ran in parallel" not in three
+    enough = ExecutionReport(tasks=8, workers=2, worker_pids={1, 2}).summary()
+    assert enough == "distributed: 8 tasks on 2 workers (2 worker processes ran tasks)"
+
+
+def test_simulate_on_a_cluster_says_what_it_wrote(tmp_path, capsys):
+    # issue 28: `simulate --local-cluster 2 --out r.h5` did not say what it wrote (in process it does)
+    out = tmp_path / "r.h5"
+    assert main(["simulate", "smoke", "--local-cluster", "2", "--realisations", "16", "--out", str(out),
+                 "--quiet"]) == 0
+    text = capsys.readouterr().out
+    assert f"wrote {out} (16 realisations, store histories)" in text and "nothing ran in parallel" in text

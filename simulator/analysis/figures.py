@@ -344,10 +344,11 @@ def root_locus(scenario, speeds_km_h=ROOT_LOCUS_SPEEDS_KM_H) -> RootLocusData:
 # --------------------------------------------------------------------------- all figures
 
 
-def paper_figures(scenario, *, points: int | None = None) -> dict:
+def paper_figures(scenario, *, points: int | None = None, progress=None) -> dict:
     """Every figure's data, by key (Figs. 3-12 and the root locus).
 
-    ``points`` (>= 2) coarsens every swept axis to that many values (quick looks, tests).
+    ``points`` (>= 2) coarsens every swept axis to that many values (quick looks, tests);
+    ``progress(done, total)`` is called after each of the 11 figures.
     """
     kx3, f4, f5, v6, kx, rl = (FIG3_KX_N_M, FIG4_F_HZ, FIG5_F_HZ, FIG6_SPEEDS_KM_H, KX_SWEEP_N_M,
                                ROOT_LOCUS_SPEEDS_KM_H)
@@ -356,18 +357,23 @@ def paper_figures(scenario, *, points: int | None = None) -> dict:
         f4, f5 = np.linspace(f4[0], f4[-1], 10 * points + 1), np.linspace(f5[0], f5[-1], 10 * points + 1)
         v6, kx, rl = (np.linspace(a[0], a[-1], points) for a in (v6, kx, rl))
     out = {}
-    for fig in (fig3_critical_speed(scenario, kx3), fig4_frequency_response(scenario, f4),
-                fig5_frequency_response(scenario, f5), fig6_rms_vs_speed(scenario, v6)):
+    total = 5 + 2 * len(KY_VALUES_N_M)
+
+    def add(fig):
         out[fig.key] = fig
+        if progress is not None:
+            progress(len(out), total)
+
+    add(fig3_critical_speed(scenario, kx3))
+    add(fig4_frequency_response(scenario, f4))
+    add(fig5_frequency_response(scenario, f5))
+    add(fig6_rms_vs_speed(scenario, v6))
     grid = kx_grid(scenario, kx, KY_VALUES_N_M, FIG10_SPEEDS_KM_H)
     for ky in KY_VALUES_N_M:
-        fig = fig7_9_rms_vs_kx(scenario, ky, 200.0, kx, grid)
-        out[fig.key] = fig
+        add(fig7_9_rms_vs_kx(scenario, ky, 200.0, kx, grid))
     for ky in KY_VALUES_N_M:
-        fig = fig10_12_rear_vs_kx(scenario, ky, FIG10_SPEEDS_KM_H, kx, grid)
-        out[fig.key] = fig
-    loc = root_locus(scenario, rl)
-    out[loc.key] = loc
+        add(fig10_12_rear_vs_kx(scenario, ky, FIG10_SPEEDS_KM_H, kx, grid))
+    add(root_locus(scenario, rl))
     return out
 
 

@@ -148,6 +148,27 @@ def progress_bar(args, total: int, desc: str):
     return tqdm(total=total, desc=desc, unit=unit, file=sys.stderr, leave=False)
 
 
+@contextlib.contextmanager
+def progress(args, desc: str, total: int = 1):
+    """``with progress(args, "figures", 11) as step: ... step(done, total)``: a bar (:func:`progress_bar`)
+    that callers advance by ``(done, total)``, closed at the end; a no-op without a terminal or with
+    --quiet/--json."""
+    bar = progress_bar(args, total, desc)
+
+    def step(done: int, total: int | None = None) -> None:
+        if bar is not None:
+            if total is not None:
+                bar.total = total
+            bar.n = done
+            bar.refresh()
+
+    try:
+        yield step
+    finally:
+        if bar is not None:
+            bar.close()
+
+
 def outputs_option(p) -> None:
     """``--outputs NAME,...|all`` (simulation.outputs)."""
     from simulator.model.outputs import DEFAULT_OUTPUTS

@@ -48,8 +48,11 @@ def run(args) -> int:
         raise InputError(f"--realisations {args.realisations} must be >= 2 (a standard error needs two)")
     if args.monte_carlo and not args.duration > 0:
         raise InputError(f"--duration {args.duration!r} s must be > 0")
+    from simulator.cli.common import progress
+
     s = scenario_from_args(args)
-    figs = paper_figures(s, points=args.points)
+    with progress(args, "computing figures", 11) as step:  # (7 s silent before: issue 28)
+        figs = paper_figures(s, points=args.points, progress=step)
     t_freq = time.perf_counter() - t0
     n_mc = 0
     if args.monte_carlo:
@@ -74,7 +77,8 @@ def run(args) -> int:
     t_mc = time.perf_counter() - t0 - t_freq
     from simulator.plotting import plot_paper_figures
 
-    paths = plot_paper_figures(args.out, figs, args.format, title=args.titles)
+    with progress(args, "drawing figures", len(figs)) as step:
+        paths = plot_paper_figures(args.out, figs, args.format, title=args.titles, progress=step)
     wall = time.perf_counter() - t0
     psd = s.psd()
     payload = {"out": str(args.out), "files": [str(p) for p in paths], "convention": psd.convention,

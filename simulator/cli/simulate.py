@@ -183,7 +183,10 @@ def _run_distributed(args, s) -> int:
             result = distributed_ensemble(s, executor, allow_unstable=args.allow_unstable, plan=plan)
     payload = result.as_dict()
     payload["distributed"] = executor.report.as_dict()
-    if args.out:
+    text = table(result) + "\n" + executor.report.summary()
+    if args.out:  # what was written, as in process (issue 28)
         payload["out"] = args.out
-    emit(args, payload, table(result) + "\n" + executor.report.summary())
+        text += f"\nwrote {args.out} ({result.completed} realisations, store {args.store}" + \
+            (", float32" if args.float32 else "") + ")"
+    emit(args, payload, text)
     return 0

@@ -286,7 +286,7 @@ def run(args) -> int:
         out["out"] = args.out
         text += f"\nwrote {args.out}"
     if args.plot:
-        out["plot"] = _hunting_plot(args.plot, result, s)
+        out["plot"] = _hunting_plot(args.plot, result, s, args)
         text += f"\nwrote {args.plot}"
     emit(args, out, text)
     return 0
@@ -328,7 +328,7 @@ def comfort_table(rows: list) -> str:
     return "\n".join(lines)
 
 
-def _hunting_plot(path, result, scenario) -> dict:
+def _hunting_plot(path, result, scenario, args=None) -> dict:
     """The probability of hunting against speed (every other axis at its first value), both critical speeds."""
     import numpy as np
 
@@ -344,7 +344,10 @@ def _hunting_plot(path, result, scenario) -> dict:
     vc = result.critical_speed[sel][0] * 3.6
     top = max(float(speeds.max()), 1.1 * vc if np.isfinite(vc) else float(speeds.max()))
     grid = np.arange(max(20.0, 0.5 * float(speeds.min())), top + 5.0, 5.0)
-    b = bifurcation(s.vehicle_model, s.contact, grid / 3.6).as_dict()
+    from simulator.cli.common import progress
+
+    with progress(args, "bifurcation speeds", 2 * len(grid)) as step:  # (5 s silent after the sweep: issue 28)
+        b = bifurcation(s.vehicle_model, s.contact, grid / 3.6, progress=step).as_dict()
     label = f"{s['track.psd']} ({s.psd_level}), {s['simulation.realisations']} x {s['simulation.duration_s']:g} s"
     plot_hunting_probability(path, speeds, frac, ci, b["linear_critical_speed_km_h"],
                              b["nonlinear_critical_speed_km_h"], label)

@@ -204,8 +204,14 @@ class ExecutionReport:
 
     def summary(self) -> str:
         """One line for the table / the file."""
-        line = (f"distributed: {self.tasks} tasks on {self.workers} workers "
-                f"({len(self.worker_pids)} worker processes ran tasks)")
+        line = (f"distributed: {self.tasks} task{'s' * (self.tasks != 1)} on {self.workers} "
+                f"worker{'s' * (self.workers != 1)} ({len(self.worker_pids)} worker "
+                f"process{'es' * (len(self.worker_pids) != 1)} ran tasks)")
+        if 0 < self.tasks < self.workers:  # (16 realisations make one task: nothing ran in parallel, issue 28)
+            idle = self.workers - self.tasks
+            line += (f"; fewer tasks than workers, so {idle} worker{'s' * (idle != 1)} had nothing to do"
+                     + (" and nothing ran in parallel" if self.tasks == 1 else "")
+                     + " (a task is a block of realisations: more realisations make more tasks)")
         if self.rerun:
             line += (f"; {self.rerun_lost_worker} task(s) re-run after a worker was lost, "
                      f"{self.rerun_after_error} after an error -- results are keyed by (point, block): "
