@@ -499,6 +499,14 @@ def test_8_without_statistics_the_histories_are_validated(capsys, tmp_path, smal
      "realisations = 4, but the run's own scenario gives 1000"),
     (lambda f: f.attrs.__setitem__("realisations", 1000), "contradicts itself"),
     (lambda f: f.attrs.__setitem__("dt_s", 0.0), "dt_s = 0.0"),
+    # tracebacks before (issue 28): the recomputation divided by them, or read the strings as numbers
+    (lambda f: f["statistics/welch"].attrs.__setitem__("nperseg", 0), "statistics/welch nperseg = 0 is not an integer >= 2"),
+    (lambda f: f["statistics/welch"].attrs.__setitem__("nperseg", "abc"), "nperseg = 'abc' is not an integer"),
+    (lambda f: f["statistics/welch"].attrs.__setitem__("decimation", 0), "decimation = 0 is not an integer >= 1"),
+    (lambda f: f["statistics/welch"].attrs.__setitem__("decimation", 2.5), "decimation = 2.5 is not an integer"),
+    (lambda f: (f["output"].__delitem__("frame_acceleration_rear"), f["output"].create_dataset(
+        "frame_acceleration_rear", data=np.full(f["output/frame_acceleration_front"].shape, b"x", dtype="S1"))),
+     "output/frame_acceleration_rear holds |S1 values, not floating-point numbers"),
 ])
 def test_8_edited_attributes_are_refused(capsys, tmp_path, small_run, edit, fragment):
     run = _edited(tmp_path, small_run, edit)

@@ -1091,10 +1091,19 @@ def _check_self(f: h5py.File, name: str, require_statistics: bool) -> None:
                 and path.count("/") == 1 and path.split("/")[1] not in ("time", "realisation"):
             if obj.shape != (n_r, n_t):
                 bad(f"{path} has shape {obj.shape}, the axes ({n_r}, {n_t})")
+            if obj.dtype.kind != "f":  # (a history of strings ended in a traceback: issue 28)
+                bad(f"{path} holds {obj.dtype} values, not floating-point numbers")
 
     f.visititems(visit)
     if "statistics/mean_square" in f and f["statistics/mean_square"].shape[0] != n_r:
         bad(f"statistics/mean_square has {f['statistics/mean_square'].shape[0]} rows for {n_r} realisations")
+    welch = f.get("statistics/welch")
+    if isinstance(welch, h5py.Group):  # the recomputation divides by them (0 or text: a traceback, issue 28)
+        for key, least in (("nperseg", 2), ("segments", 1), ("decimation", 1), ("count", 0)):
+            if key in welch.attrs:
+                v = h5.plain(welch.attrs[key])
+                if isinstance(v, bool) or not isinstance(v, int) or v < least:
+                    bad(f"statistics/welch {key} = {v!r} is not an integer >= {least}")
 
 
 def open_run(path, *, allow_partial: bool = False, require_statistics: bool = True) -> Run:
