@@ -521,3 +521,42 @@ def test_simulate_on_a_cluster_says_what_it_wrote(tmp_path, capsys):
                  "--quiet"]) == 0
     text = capsys.readouterr().out
     assert f"wrote {out} (16 realisations, store histories)" in text and "nothing ran in parallel" in text
+
+
+def test_a_band_beyond_the_track_does_not_choose_the_step():
+    # issue 28: band_hz = [0, 1e6] chose the step from 1e6 Hz (1.3e-7 s: 3e10 realisation-steps, an hour)
+    # for a spectral track that carries nothing above V / lambda_min = 55.6 m/s / 0.5 m = 111 Hz; the
+    # step is now the one of the band that the track carries
+    from simulator import load_scenario, plan_from_scenario
+
+    base = load_scenario()
+    wide = plan_from_scenario(base.with_overrides({"simulation.band_hz": [0.0, 1e6]}))
+    top = plan_from_scenario(base.with_overrides({"simulation.band_hz": [0.0, 200 / 3.6 / 0.5]}))
+    assert wide.dt == top.dt > 1e-4 and wide.effective_band_hz == top.effective_band_hz
+    # and the default run's step is unchanged (the regression records pin it)
+    assert plan_from_scenario(base).dt == pytest.approx(0.0013165714285714284, rel=1e-15)
+
+
+@pytest.mark.parametrize("command", ["validate", "export"])
+def test_a_fifo_or_an_external_link_named_as_a_run_file_is_one_line(command, tmp_path, capsys):
+    # issue 28: both blocked validate and export forever (HDF5 opened the FIFO, or followed the link to it)
+    import os
+    import shutil
+
+    import h5py
+
+    fifo = tmp_path / "fifo.h5"
+    os.mkfifo(fifo)
+    extra = ["--out", str(tmp_path / "x.csv")] if command == "export" else []
+    assert main([command, str(fifo), *extra]) == 2
+    assert capsys.readouterr().err.strip() == f"bogie: error: '{fifo}' is a FIFO, not an HDF5 file; give a regular file"
+    run = tmp_path / "r.h5"
+    assert main(["simulate", "smoke", "--realisations", "2", "--out", str(run), "--quiet"]) == 0
+    linked = tmp_path / "linked.h5"
+    shutil.copy(run, linked)
+    with h5py.File(linked, "r+") as f:
+        f["output/extra"] = h5py.ExternalLink(str(fifo), "/x")
+    capsys.readouterr()
+    assert main([command, str(linked), *extra]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "holds an external link /output/extra ->" in err and len(err.splitlines()) == 1

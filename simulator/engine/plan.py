@@ -481,8 +481,13 @@ def plan_run(
     band = (float(band_hz[0]), float(band_hz[1]))
     flange_limit = flange_stability_limit(lin, speed, contact)
     limit = min(limit, flange_limit)
+    # the highest frequency the run carries: the spectral track holds no wavelength below its lambda_min
+    # (a band of [0, 1e6] Hz chose a step from 1e6 Hz for a track that stops at V / lambda_min: issue 28)
+    f_top = band[1]
+    if track_method == "spectral" and float(wavelength_band_m[0]) > 0:
+        f_top = min(f_top, speed / float(wavelength_band_m[0]))
     if dt is None:
-        dt_max = integrators.default_dt(ss, geometry, speed, m.name, f_max=band[1])
+        dt_max = integrators.default_dt(ss, geometry, speed, m.name, f_max=f_top)
         if 0.5 * flange_limit < dt_max:
             dt_max = 0.5 * flange_limit
             notes.append(f"time step set by the flange stiffness: half the RK4 stability limit "

@@ -142,6 +142,39 @@ def attach(d: h5py.Dataset, *scales) -> None:
             d.dims[k].attach_scale(s)
 
 
+def check_regular_file(path) -> None:
+    """Refuse, in one line, a path to read that is not a regular file: a FIFO or a device would block the
+    HDF5 library's open forever (issue 28)."""
+    import os
+    import stat
+
+    try:
+        mode = os.stat(path).st_mode
+    except OSError:
+        return  # (missing: the caller's open says so)
+    if not stat.S_ISREG(mode):
+        kind = "a FIFO" if stat.S_ISFIFO(mode) else "a directory" if stat.S_ISDIR(mode) else \
+            "a device or socket"
+        raise InputError(f"{str(path)!r} is {kind}, not an HDF5 file; give a regular file")
+
+
+def refuse_external_links(f: h5py.File, name: str) -> None:
+    """Refuse, in one line, a file that links to another file (an HDF5 external link): reading through it
+    opens whatever it names, a FIFO included, and blocks (issue 28). The package's files hold none."""
+    stack = [f]
+    while stack:
+        g = stack.pop()
+        for key in g:
+            link = g.get(key, getlink=True)
+            if isinstance(link, h5py.ExternalLink):
+                raise InputError(f"{name!r} holds an external link {g.name.rstrip('/')}/{key} -> "
+                                 f"{link.filename}:{link.path}; files of this package hold none (edited?)")
+            if isinstance(link, h5py.HardLink):
+                obj = g.get(key)
+                if isinstance(obj, h5py.Group):
+                    stack.append(obj)
+
+
 def open_file(path, mode: str, hint: str = "") -> h5py.File:
     """Open an HDF5 file; any failure is one line naming the file (and ``hint``).
 
@@ -152,6 +185,8 @@ def open_file(path, mode: str, hint: str = "") -> h5py.File:
     kw = dict(rdcc_nbytes=CHUNK_CACHE, rdcc_nslots=4093, rdcc_w0=1.0)
     if mode != "r":
         kw["locking"] = False
+    else:
+        check_regular_file(path)
     try:
         return h5py.File(path, mode, **kw)
     except (OSError, ValueError) as exc:

@@ -1126,12 +1126,14 @@ def open_run(path, *, allow_partial: bool = False, require_statistics: bool = Tr
         raise InputError(f"run file {name!r} does not exist")
     if path.is_dir():
         raise InputError(f"run file {name!r} is a directory")
+    h5.check_regular_file(path)
     try:
         f = h5py.File(path, "r")
     except OSError as exc:
         raise InputError(f"{name!r} is not a readable HDF5 file (not HDF5, truncated or corrupted): "
                          f"{h5.one_line(exc)}") from None
     try:
+        h5.refuse_external_links(f, name)
         h5.check_format(f, name, RUN_FORMAT, RUN_FORMAT_VERSION)
         _check_self(f, name, require_statistics)
         if not bool(h5.plain(f.attrs.get("complete", False))) and not allow_partial:

@@ -280,6 +280,7 @@ def read_sweep_file(path, *, allow_partial: bool = False) -> dict:
     f = h5.open_file(Path(path), "r")
     try:
         with f:
+            h5.refuse_external_links(f, name)
             h5.check_format(f, name, SWEEP_FORMAT, SWEEP_FORMAT_VERSION)
             if not bool(h5.plain(f.attrs.get("complete", False))) and not allow_partial:
                 raise InputError(f"{name!r} is incomplete: {int(h5.plain(f.attrs.get('completed_points', 0)))} points "
