@@ -352,6 +352,10 @@ def assess_speed(scenario, speed_m_s: float, methods=("simplified", "normal"), *
                                           "linear model hunts without bound (not assessed, not passed)"])
     plan = plan_from_scenario(s)
     keeper = RecordKeeper(plan, names)
+    if st.step_m < speed_m_s * keeper.dt * (1 - 1e-9):  # bounded before the run (1e-6 m: 8e8 windows, issue 28)
+        raise InputError(f"assessment.step_m = {st.step_m!r} m is finer than the records' sample spacing "
+                         f"{speed_m_s * keeper.dt:.4g} m at {speed_m_s * 3.6:.4g} km/h (a window between two samples "
+                         "adds nothing); give at least that")
     consumers = [keeper]
     detector = None
     if not linear:  # did each realisation hunt (and at what frequency)?

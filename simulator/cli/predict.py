@@ -41,7 +41,7 @@ def run(args) -> int:
         return _run_vehicle(args, s)
     outputs = resolve_outputs(s["simulation.outputs"])
     if args.out:
-        _check_out(args)
+        _check_out(args, 12)
     p, V, psd = s.vehicle, s.speed_m_s, s.psd()
     band = tuple(s["simulation.band_hz"])
     vc = critical_speed(p)
@@ -132,7 +132,7 @@ def _refuse_unstable(model, s) -> None:
                          "(bogie modes shows them)")
 
 
-def _check_out(args) -> None:
+def _check_out(args, n_states: int) -> None:
     from pathlib import Path
 
     from simulator.errors import InputError
@@ -140,6 +140,16 @@ def _check_out(args) -> None:
 
     if args.points < 2:
         raise InputError(f"--points {args.points} must be >= 2")
+    # bounded before the work (--points 1e9 was killed for memory: issue 28): per frequency the response
+    # solves an (n x n) complex system; 16 (n^2 + 4 n) bytes a point bounds it (the Y32, n = 12: 3.1 kB
+    # estimated, 0.9 kB measured at 200000 points)
+    from simulator.engine.resources import available_memory_bytes
+
+    need, have = 16.0 * args.points * (n_states ** 2 + 4 * n_states), available_memory_bytes()
+    if need > have:
+        raise InputError(f"--points {args.points}: the frequency response of {n_states} states at every point needs "
+                         f"about {need / 1e9:.3g} GB of memory, more than the {have / 1e9:.3g} GB available; at most "
+                         f"{int(have / (need / args.points)):d} points fit")
     if Path(args.out).suffix.lower() not in (".csv", ".h5", ".hdf5"):
         raise InputError(f"--out {args.out!r}: expected a .csv or .h5 file name")
     check_output_path(args.out, force=args.force)
@@ -158,7 +168,9 @@ def _run_vehicle(args, s) -> int:
 
     model, outputs = s.vehicle_model, s.outputs
     if args.out:
-        _check_out(args)
+        from simulator.model.vehicle import as_model
+
+        _check_out(args, as_model(model).n_states)
     V, psd = s.speed_m_s, s.psd()
     band = tuple(s["simulation.band_hz"])
     vc = critical_speed(model, v_max=900 / 3.6)
