@@ -82,10 +82,11 @@ def _mark(ax, axis: str, value: float, label: str, j: int = 0, side: str = "righ
     line; ``j``-th such label, one line lower each)."""
     line = ax.axvline if axis == "x" else ax.axhline
     line(value, color="0.4", lw=0.8, ls=(0, (6, 2, 1, 2)), zorder=1)
-    if axis == "x":
+    if axis == "x":  # inset from the frame, on a white ground so that no curve or marker runs through it
         ax.annotate(math_label(label), (value, 1.0), xycoords=("data", "axes fraction"),
-                    xytext=(3 if side == "right" else -3, -4 - 12 * j), textcoords="offset points",
-                    ha="left" if side == "right" else "right", va="top", fontsize=8, color="0.2")
+                    xytext=(4 if side == "right" else -4, -7 - 13 * j), textcoords="offset points",
+                    ha="left" if side == "right" else "right", va="top", fontsize=8, color="0.2",
+                    bbox=dict(boxstyle="square,pad=0.15", fc="white", ec="none", alpha=0.9), zorder=5)
     else:
         ax.annotate(math_label(label), (1.0, value), xycoords=("axes fraction", "data"), xytext=(-4, 3),
                     textcoords="offset points", ha="right", va="bottom", fontsize=8, color="0.2")
@@ -214,28 +215,47 @@ def plot_validation(directory, report, fmt: str = "png", title: bool = False) ->
 
 
 @styled
-def plot_speed_validation(directory, rows, scenario, fmt: str = "png", title: bool = False) -> Path:
-    """Fig. 6 with Monte-Carlo points (``speed_sweep.FMT``): r.m.s. against speed, frequency-domain curves,
-    the Monte-Carlo markers of the three points spread apart at each speed."""
+def plot_speed_validation(directory, rows, scenario, fmt: str = "png", title: bool = False, curve=None,
+                          critical_speed_km_h: float | None = None) -> Path:
+    """Fig. 6 with Monte-Carlo points (``speed_sweep.FMT``): r.m.s. of each output against speed, the
+    frequency-domain curve (``curve`` = (speeds [km/h], {output: r.m.s.}) on a fine grid; else a line
+    through the points' predictions), the Monte-Carlo markers +- 2 SE (as every figure) spread
+    MC_SPREAD_PT apart at each speed (said in the legend), and V_c marked where given."""
+    from simulator.analysis.figures import MC_ERROR_BAR_SE
+
     out = Path(directory)
     out.mkdir(parents=True, exist_ok=True)
     fig, ax = plt.subplots()
     v = np.array([r["speed_km_h"] for r in rows])
-    for k, name in enumerate(("centre", "front", "rear")):
-        sim = np.array([r["rms_acceleration_m_s2"][name]["simulated"] for r in rows])
-        se = np.array([r["rms_acceleration_m_s2"][name]["standard_error"] for r in rows])
-        pred = np.array([r["rms_acceleration_m_s2"][name]["predicted"] for r in rows])
-        line, = ax.plot(v, pred, label=f"{POINT_LABELS[name]} (frequency domain)")
-        shift = offset_copy(ax.transData, fig=fig, x=(k - 1) * MC_SPREAD_PT, units="points")
-        ax.errorbar(v, sim, yerr=3 * se, fmt=MARKERS[k], ls="none", color=line.get_color(),
-                    mfc="white" if k else line.get_color(), transform=shift,
-                    label=f"{POINT_LABELS[name]} (Monte Carlo, $\\pm$3 SE)")
+    names = list(rows[0]["outputs"]) if rows else []
+    short = {n: POINT_LABELS.get(n.removeprefix("frame_acceleration_"), n) for n in names}
+    top = 0.0
+    for k, name in enumerate(names):
+        sim = np.array([r["outputs"][name]["simulated"] for r in rows])
+        se = np.array([r["outputs"][name]["standard_error"] for r in rows])
+        if curve is not None:
+            line, = ax.plot(curve[0], curve[1][name], label=f"{short[name]} (frequency domain)")
+            top = max(top, float(np.nanmax(curve[1][name])))
+        else:
+            pred = np.array([r["outputs"][name]["predicted"] for r in rows])
+            line, = ax.plot(v, pred, label=f"{short[name]} (frequency domain, at the run speeds)")
+        shift = offset_copy(ax.transData, fig=fig, x=(k - (len(names) - 1) / 2) * MC_SPREAD_PT, units="points")
+        ax.errorbar(v, sim, yerr=MC_ERROR_BAR_SE * se, fmt=MARKERS[k % len(MARKERS)], ls="none",
+                    color=line.get_color(), mfc="white" if k else line.get_color(), transform=shift,
+                    label=f"{short[name]} (Monte Carlo, $\\pm${MC_ERROR_BAR_SE:g} SE)")
+        top = max(top, float(np.nanmax(sim + MC_ERROR_BAR_SE * se)) if sim.size else 0.0)
+    if critical_speed_km_h is not None and np.isfinite(critical_speed_km_h):
+        _mark(ax, "x", critical_speed_km_h, f"V_c = {critical_speed_km_h:.1f} km/h", side="left")
+    ax.set_ylim(0.0, 1.15 * top if top > 0 else None)  # every error bar whole (the top one was clipped)
     ax.set_xlabel("speed $V$ [km/h]")
-    ax.set_ylabel("r.m.s. lateral acceleration [m/s$^2$]")
+    unit = rows[0]["outputs"][names[0]]["unit"] if rows and names else ""
+    ax.set_ylabel(f"r.m.s. [{unit}]" if not all(n.startswith("frame_acceleration_") for n in names)
+                  else "r.m.s. lateral acceleration [m/s$^2$]")
     words = f"convention '{scenario['track.convention']}', {scenario['track.level']} irregularity"
     if title:
         ax.set_title(words)
-    ax.legend(title=words, title_fontsize=7, fontsize=7)
+    ax.legend(title=words + f"; markers {MC_SPREAD_PT:g} pt apart where they share a speed", title_fontsize=6.5,
+              fontsize=7, loc="upper left")
     return _save(fig, out / f"speed_sweep.{fmt}")
 
 
@@ -270,6 +290,9 @@ def plot_figure_data(path, data, title: bool = False) -> Path:
     if data.y_log:
         ax.set_yscale("log")
     x_all = np.asarray(data.x, dtype=float) * data.x_scale
+    if any(axis == "x" for axis, *_ in data.marks):  # headroom above the data for the lines' labels
+        lo, hi = ax.get_ylim()
+        ax.set_ylim(lo, hi * (hi / lo) ** 0.12 if data.y_log and lo > 0 else hi + 0.1 * (hi - lo))
     for j, (axis, value, label, unit) in enumerate(data.marks):
         v = value * (data.x_scale if axis == "x" else data.y_scale)
         # the label inside the axes: left of a line in the right part of the range
@@ -281,7 +304,10 @@ def plot_figure_data(path, data, title: bool = False) -> Path:
         ax.set_title(data.title)
         if data.caption:
             fig.text(0.01, -0.02, data.caption, fontsize=7, ha="left", va="top", wrap=True)
-    ax.legend(title=math_label(data.context) or None, title_fontsize=7, fontsize=7)
+    context = math_label(data.context) or ""
+    if n_mc > 1:  # the spread is drawn, so it is said (issue 28)
+        context += ("\n" if context else "") + f"Monte-Carlo markers {MC_SPREAD_PT:g} pt apart where they share an abscissa"
+    ax.legend(title=context or None, title_fontsize=7, fontsize=7)
     return _save(fig, path)
 
 
@@ -301,9 +327,11 @@ def plot_root_locus(path, data, title: bool = False) -> Path:
     ax.axvline(0.0, color="0.0", lw=0.8, ls="-")
     ax.set_xlabel("Re $\\lambda$ [1/s]")
     ax.set_ylabel("Im $\\lambda\\,/\\,2\\pi$ [Hz]")
-    # The hunting mode lives near the imaginary axis: show the slow, low-frequency modes.
-    ax.set_xlim(-20.0, max(2.0, 1.2 * np.nanmax(data.hunting.real)))
-    ax.set_ylim(0.0, 18.0)
+    # Every mode (a window of -20 1/s x 18 Hz cut 4 of the 6: issue 28): the real axis linear within
+    # 20 1/s of the imaginary axis, where the hunting mode lives, logarithmic beyond
+    ax.set_xscale("symlog", linthresh=20.0, linscale=3.0)
+    ax.set_xlim(1.15 * float(np.nanmin(lam.real)), max(2.0, 1.2 * float(np.nanmax(data.hunting.real))))
+    ax.set_ylim(0.0, 1.08 * float(np.nanmax(lam.imag[upper] / (2 * np.pi))))
     ax.legend(fontsize=7, loc="upper left")
     ax2.plot(kmh, data.hunting.real, "-", color="0.0", label="hunting mode, Re $\\lambda$")
     ax2.plot(kmh, lam.real.max(axis=1), ":", color="0.35", lw=1.2, label="largest Re $\\lambda$ of all modes")
@@ -359,7 +387,12 @@ def plot_bifurcation(path, diagram: dict) -> Path:
         a = np.array([np.nan if p["amplitude_m"] is None else p["amplitude_m"] * 1e3 for p in pts])
         unb = np.array([p.get("unbounded", False) for p in pts])
         st = styles.get(br["direction"], {})
-        ax.plot(v[~unb], a[~unb], ms=4, lw=1.0, **st)
+        # no line across a jump (between a point on the limit cycle and one off it: issue 28)
+        thr_mm = 1e3 * float(diagram.get("threshold_m") or 0.0)
+        vb, ab = v[~unb], a[~unb]
+        on = ab >= thr_mm
+        cut = np.nonzero(on[1:] != on[:-1])[0] + 1
+        ax.plot(np.insert(vb, cut, np.nan), np.insert(ab, cut, np.nan), ms=4, lw=1.0, **st)
         if unb.any():
             ax.plot(v[unb], np.full(unb.sum(), np.nan), ls="none")
         top = max(top, np.nanmax(a[~unb]) if (~unb).any() and np.isfinite(a[~unb]).any() else 0.0)

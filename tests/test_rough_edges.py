@@ -565,3 +565,74 @@ def test_a_fifo_or_an_external_link_named_as_a_run_file_is_one_line(command, tmp
     assert main([command, str(linked), *extra]) == 2
     err = capsys.readouterr().err.strip()
     assert "holds an external link /output/extra ->" in err and len(err.splitlines()) == 1
+
+
+def test_the_speed_sweep_figure_draws_the_frequency_domain_on_a_fine_grid(tmp_path, capsys, drawn):
+    # issue 28: it drew the frequency domain as a polyline through the run speeds, the Monte-Carlo
+    # points at +-3 SE (the others +-2), clipped its top error bar and did not mark V_c
+    from simulator import Y32, load_scenario
+    from simulator.model.frequency_response import rms_acceleration
+    from simulator.scenario import resolve_scenario_path
+
+    assert main(["validate", "smoke", "--speeds", "100:200:50", "--realisations", "4", "--report", str(tmp_path),
+                 "--quiet"]) in (0, 1)
+    capsys.readouterr()
+    lines = drawn["speed_sweep.png"]
+    curves = [(x, y) for x, y in lines if x.size > 100]   # the three frequency-domain curves
+    assert len(curves) == 3
+    x, y = curves[2]                                      # the rear: eq. (18) at every grid speed
+    s = load_scenario(resolve_scenario_path("smoke"))
+    lam = (s["track.wavelength_min_m"], s["track.wavelength_max_m"])
+    for k in (0, 60, 120):
+        want = rms_acceleration(Y32, x[k] / 3.6, s.psd(), tuple(s["simulation.band_hz"]), lam).rms[2]
+        assert y[k] == pytest.approx(want, rel=1e-12)
+    assert x[0] == 100.0 and x[-1] == 200.0
+    vc = [x for x, y in lines if x.size == 2 and x[0] == x[1]]   # the V_c line
+    assert vc and vc[0][0] == pytest.approx(258.853, abs=1e-3)
+
+
+def _saved_figures(monkeypatch):
+    import matplotlib.figure
+
+    seen = {}
+    real = matplotlib.figure.Figure.savefig
+
+    def savefig(fig, fname, *a, **k):
+        seen[str(fname).removesuffix(".partial").rsplit("/", 1)[-1]] = [
+            (ax.get_xlim(), ax.get_ylim(), [(ln.get_xdata(), ln.get_ydata()) for ln in ax.get_lines()])
+            for ax in fig.axes]
+        return real(fig, fname, *a, **k)
+
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", savefig)
+    return seen
+
+
+def test_the_root_locus_shows_every_mode(tmp_path, monkeypatch):
+    # issue 28: its window (-20 1/s x 18 Hz) cut 4 of the 6 modes
+    from simulator.analysis.figures import paper_figures
+    from simulator.plotting import plot_root_locus
+    from simulator.scenario import load_scenario
+
+    seen = _saved_figures(monkeypatch)
+    data = paper_figures(load_scenario(), points=3)["root_locus"]
+    plot_root_locus(tmp_path / "rl.png", data)
+    (xlim, ylim, _), = [a for a in seen["rl.png"][:1]]
+    lam = data.eigenvalues
+    up = lam[lam.imag >= 0]
+    assert xlim[0] <= up.real.min() and xlim[1] >= up.real.max()
+    assert ylim[0] <= 0.0 and ylim[1] >= (up.imag / (2 * np.pi)).max()
+
+
+def test_the_bifurcation_figure_draws_no_line_across_a_jump(tmp_path, monkeypatch):
+    # issue 28: the up branch was joined across its jump (straight run -> cycle) by a diagonal
+    from simulator.plotting import plot_bifurcation
+
+    seen = _saved_figures(monkeypatch)
+    pts = [{"speed_km_h": v, "amplitude_m": a, "unbounded": False} for v, a in
+           ((240.0, 0.0), (250.0, 0.0), (260.0, 9.5e-3), (270.0, 9.7e-3))]
+    plot_bifurcation(tmp_path / "b.png", {"branches": [{"direction": "up", "points": pts}], "threshold_m": 5e-4,
+                                          "linear_critical_speed_km_h": 258.9, "nonlinear_critical_speed_km_h": None})
+    (_, _, lines), = seen["b.png"]
+    x, y = lines[0]
+    assert np.isnan(x[2]) and np.isnan(y[2])            # a gap between 250 (off the cycle) and 260 (on it)
+    assert list(x[[0, 1, 3, 4]]) == [240.0, 250.0, 260.0, 270.0]

@@ -295,9 +295,23 @@ def _speed_sweep(args) -> int:
     payload = validation_json("speeds", rows, passed=all_passed, convention=base["track.convention"],
                               critical_speed_km_h=vc, skipped_km_h=skipped)
     if args.report:
+        import numpy as np
+
+        from simulator.model.frequency_response import output_rms
         from simulator.plotting import plot_speed_validation
 
-        payload["report"] = [str(plot_speed_validation(args.report, rows, base, args.format))]
+        # the frequency domain on a fine grid (it was a polyline through the run speeds: issue 28), over the
+        # band and wavelengths the runs use
+        names = list(rows[0]["outputs"]) if rows else []
+        grid = np.linspace(min(r["speed_km_h"] for r in rows), max(r["speed_km_h"] for r in rows), 121) if rows \
+            else np.array([])
+        band = tuple(base["simulation.band_hz"])
+        lam = (base["track.wavelength_min_m"], base["track.wavelength_max_m"])
+        psd = base.psd()
+        values = np.array([output_rms(base.vehicle_model, v / 3.6, psd, band, lam, names).rms for v in grid])
+        curve = (grid, {n: values[:, i] for i, n in enumerate(names)})
+        payload["report"] = [str(plot_speed_validation(args.report, rows, base, args.format, curve=curve,
+                                                       critical_speed_km_h=vc))]
     names = list(rows[0]["outputs"]) if rows else []
     label = {n: n.removeprefix("frame_acceleration_") for n in names}
     w = max([11] + [len(v) + 5 for v in label.values()])
