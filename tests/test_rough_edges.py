@@ -499,11 +499,14 @@ def test_figures_show_progress_while_they_compute_and_draw(tmp_path, monkeypatch
 
     monkeypatch.setattr(tqdm, "tqdm", Recorder)
     monkeypatch.setattr(sys.stderr, "isatty", lambda: True)
-    assert main(["figures", "--out", str(tmp_path / "f"), "--points", "2"]) == 0
-    for desc in ("computing figures", "drawing figures"):
-        mine = [(n, t) for d, n, t in seen if d == desc]
-        assert mine and mine[-1] == (11, 11) and [n for n, _ in mine] == sorted(n for n, _ in mine), desc
-    assert len(list((tmp_path / "f").iterdir())) == 11
+    for extra in ([], ["--monte-carlo", "--realisations", "2", "--duration", "2"]):
+        seen.clear()
+        out = tmp_path / f"f{len(extra)}"
+        assert main(["figures", "--out", str(out), "--points", "2", *extra]) == 0
+        for desc in ("computing figures", "drawing figures"):
+            mine = [(n, t) for d, n, t in seen if d == desc]
+            assert mine and mine[-1] == (11, 11) and [n for n, _ in mine] == sorted(n for n, _ in mine), desc
+        assert len(list(out.iterdir())) == 11
 
 
 def test_a_distributed_run_says_when_its_workers_had_nothing_to_do():

@@ -48,10 +48,10 @@ def run(args) -> int:
         raise InputError(f"--realisations {args.realisations} must be >= 2 (a standard error needs two)")
     if args.monte_carlo and not args.duration > 0:
         raise InputError(f"--duration {args.duration!r} s must be > 0")
-    from simulator.cli.common import progress
+    from simulator.cli.common import progress as bar_of
 
     s = scenario_from_args(args)
-    with progress(args, "computing figures", 11) as step:  # (7 s silent before: issue 28)
+    with bar_of(args, "computing figures", 11) as step:  # (7 s silent before: issue 28)
         figs = paper_figures(s, points=args.points, progress=step)
     t_freq = time.perf_counter() - t0
     n_mc = 0
@@ -77,7 +77,7 @@ def run(args) -> int:
     t_mc = time.perf_counter() - t0 - t_freq
     from simulator.plotting import plot_paper_figures
 
-    with progress(args, "drawing figures", len(figs)) as step:
+    with bar_of(args, "drawing figures", len(figs)) as step:
         paths = plot_paper_figures(args.out, figs, args.format, title=args.titles, progress=step)
     wall = time.perf_counter() - t0
     psd = s.psd()
