@@ -45,6 +45,9 @@ def test_a_byte_order_mark_is_not_an_invalid_statement(tmp_path):
     # each of these ended in a traceback (exit 1) or in NaN statistics with exit 0
     (["simulate", "smoke", "--duration", "1e-12", "--quiet"], "records no step"),
     (["simulate", "smoke", "--set", "track.sigma_d1_m=1e300", "--quiet"], "the PSD factor would not be a finite"),
+    # silently ignored before (issue 28): the table, JSON and file kept the frame accelerations
+    (["sweep", "smoke-sweep", "--outputs", "guiding_force", "--quiet"], "--outputs 'guiding_force': a sweep computes "
+                                                                         "its vehicle's three default accelerations"),
     # killed for memory before (issue 28): bounded before the work
     (["predict", "--points", "1000000000", "--out", "never.csv"], "--points 1000000000: the frequency response of 12 "
                                                                   "states at every point needs about 3.07e+03 GB"),

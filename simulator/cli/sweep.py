@@ -201,6 +201,9 @@ def run(args) -> int:
     from simulator.errors import InputError
     from simulator.analysis.sweep import parse_sweep, run_sweep, sweep_channels
 
+    if getattr(args, "outputs", None) is not None:  # (it was silently ignored: issue 28)
+        raise InputError(f"--outputs {args.outputs!r}: a sweep computes its vehicle's three default accelerations "
+                         "(the sweep file's layout); --outputs is for predict, simulate, validate and export")
     s = sweep_overrides(resolved_scenario(args), args.sweep_items)
     axes = parse_sweep(s.sweep, s)
     if args.monte_carlo and any(a.key == "simulation.realisations" for a in axes):
