@@ -212,7 +212,7 @@ def test_assess_json_and_file(tmp_path, drawn):
 
     out = tmp_path / "a.h5"
     code, text, err = _cli("assess", "--speeds", "150:270:60", "--realisations", "4", "--duration", "20",
-                           "--assessment", "normal", "--json", "--out", str(out))
+                           "--assessment", "normal", "--json", "--out", str(out), "--plot", str(tmp_path / "a.png"))
     assert code == 0, err
     d = json.loads(text)
     p150, p210, p270 = d["points"]

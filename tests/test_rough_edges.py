@@ -642,3 +642,31 @@ def test_the_bifurcation_figure_draws_no_line_across_a_jump(tmp_path, monkeypatc
     x, y = lines[0]
     assert np.isnan(x[2]) and np.isnan(y[2])            # a gap between 250 (off the cycle) and 260 (on it)
     assert list(x[[0, 1, 3, 4]]) == [240.0, 250.0, 260.0, 270.0]
+
+
+def test_one_figure_is_asked_for_one_way(tmp_path, capsys):
+    # issue 28: bifurcation and assess drew FILE.png beside --out F.h5 (with --format), track, sweep,
+    # comfort and contact-geometry took --plot FILE.ext: now every command that draws one figure takes
+    # --plot FILE.ext, --out writes the data file alone, and --format there is refused saying so
+    import h5py
+
+    out, fig = tmp_path / "b.h5", tmp_path / "b.svg"
+    assert main(["bifurcation", "--nonlinear", "--speeds", "200:220:20", "--out", str(out), "--quiet"]) == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["b.h5"]
+    assert main(["bifurcation", "--nonlinear", "--speeds", "200:220:20", "--plot", str(fig), "--quiet"]) == 0
+    assert fig.read_text().lstrip().startswith("<?xml")
+    with h5py.File(out) as f:
+        assert f.attrs["format"] == "bogie-hunting-bifurcation"
+    capsys.readouterr()
+    for argv in (["bifurcation", "--nonlinear", "--speeds", "200:220:20", "--out", str(tmp_path / "c.h5")],
+                 ["assess", "smoke", "--speeds", "200:200:10", "--out", str(tmp_path / "c.h5")]):
+        assert main([*argv, "--format", "pdf"]) == 2
+        err = capsys.readouterr().err.strip()
+        assert err.startswith("bogie: error: --format 'pdf': the figure is --plot FILE.png|pdf|svg")
+        assert not (tmp_path / "c.h5").exists()
+    from simulator.cli import build_parser
+
+    parser = build_parser()
+    for name in ("track", "sweep", "bifurcation", "assess", "comfort", "contact-geometry"):
+        sub = parser._subparsers._group_actions[0].choices[name]
+        assert any("--plot" in a.option_strings for a in sub._actions), name

@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 
 from simulator.cli.common import common_options, emit, parse_speeds, resolved_scenario, simulation_options
-from simulator.io.files import FIGURE_FORMATS
 
 
 def register(sub, name):
@@ -20,11 +19,12 @@ def register(sub, name):
                         "force Sigma Y; both (default)")
     # (the integrator is --method, as in every command; --integrator was its name here: issue 28)
     p.add_argument("--integrator", dest="old_integrator", help=argparse.SUPPRESS)
-    p.add_argument("--out", metavar="FILE.h5",
-                   help="write the sliding-r.m.s. records (format bogie-hunting-assessment) and the figure FILE.png "
-                        "(or --format)")
-    p.add_argument("--format", choices=FIGURE_FORMATS, default="png", help="figure format with --out")
-    p.add_argument("--force", action="store_true", help="with --out: overwrite existing files")
+    p.add_argument("--out", metavar="FILE.h5", help="write the sliding-r.m.s. records (format bogie-hunting-assessment)")
+    p.add_argument("--plot", metavar="FILE.png|pdf|svg",
+                   help="draw the largest sliding r.m.s. and the exceedances against speed to FILE; the suffix is "
+                        "the format")
+    p.add_argument("--format", help=argparse.SUPPRESS)  # (its figure was FILE.png beside --out: issue 28)
+    p.add_argument("--force", action="store_true", help="with --out / --plot: overwrite existing files")
     p.add_argument("--per-realisation", action="store_true",
                    help="with --json: each realisation's largest sliding r.m.s., its signal and position")
     return p
@@ -84,21 +84,23 @@ def run(args) -> int:
     from simulator.analysis.assessment import CRITERIA, assess, criterion_outputs
     from simulator.cli.common import progress_bar, stop_on_signals
     from simulator.errors import InputError
-    from simulator.io.files import check_output_path
+    from simulator.io.files import check_figure_path, check_output_path
 
     if args.old_integrator is not None:
         raise InputError(f"--integrator {args.old_integrator!r}: the integrator is --method (rk4|exact), as in every "
                          "command; the EN 14363 method is --assessment (simplified|normal|both)")
     s = resolved_scenario(args)
     speeds = parse_speeds(args.speeds)
-    fig = None
+    if args.format is not None:
+        raise InputError(f"--format {args.format!r}: the figure is --plot FILE.png|pdf|svg (its suffix is the format), "
+                         "as in every command that draws one figure; --out writes the assessment file alone")
     if args.out:
         out = Path(args.out)
         if out.suffix.lower() not in (".h5", ".hdf5"):
             raise InputError(f"--out {args.out!r}: the assessment file must end in .h5")
-        fig = out.with_suffix(f".{args.format}")
         check_output_path(out, force=args.force)
-        check_output_path(fig, force=args.force, what="figure")
+    if args.plot:
+        check_figure_path(args.plot, force=args.force, what="--plot")
     bar = progress_bar(args, len(speeds), "speeds")
 
     def progress(done, total):
@@ -117,7 +119,6 @@ def run(args) -> int:
     text = table(d)
     if args.out:
         from simulator.io.assessments import write_assessment
-        from simulator.plotting import plot_assessment
 
         keys = {CRITERIA[m][0]: CRITERIA[m] for m in result.methods}
         n_signals = {CRITERIA[m][0]: len(criterion_outputs(s.vehicle_model, m)) for m in result.methods}
@@ -145,8 +146,14 @@ def run(args) -> int:
                           "window_m": st.window_m, "step_m": st.step_m, "band_half_width_hz": st.half_width_hz,
                           "filter_order": st.order, "alpha": st.alpha, "speeds_km_h": list(speeds)},
                          force=args.force)
-        plot_assessment(fig, [(f"{s['track.psd']} ({s['track.level']}), {result.model}", d)])
-        d["out"] = [str(args.out), str(fig)]
-        text += f"\nwrote {args.out} and {fig}"
+        d["out"] = str(args.out)
+    if args.plot:
+        from simulator.plotting import plot_assessment
+
+        plot_assessment(args.plot, [(f"{s['track.psd']} ({s['track.level']}), {result.model}", d)])
+        d["plot"] = str(args.plot)
+    written = [d[k] for k in ("out", "plot") if k in d]
+    if written:
+        text += "\nwrote " + " and ".join(written)
     emit(args, d, text)
     return 0

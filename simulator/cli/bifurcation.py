@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+import argparse
+
 from simulator.cli.common import common_options, emit, parse_speeds, resolved_scenario
-from simulator.io.files import FIGURE_FORMATS
 
 
 def register(sub, name):
@@ -18,10 +19,11 @@ def register(sub, name):
                         "without bound above it)")
     p.add_argument("--resolution", type=float, default=0.5, metavar="KMH",
                    help="width of the final bracket of the nonlinear critical speed in km/h (default 0.5)")
-    p.add_argument("--out", metavar="FILE.h5",
-                   help="write the diagram (format bogie-hunting-bifurcation) and its figure FILE.png (or --format)")
-    p.add_argument("--format", choices=FIGURE_FORMATS, default="png", help="figure format with --out")
-    p.add_argument("--force", action="store_true", help="with --out: overwrite existing files")
+    p.add_argument("--out", metavar="FILE.h5", help="write the diagram (format bogie-hunting-bifurcation)")
+    p.add_argument("--plot", metavar="FILE.png|pdf|svg",
+                   help="draw the diagram (both branches, both critical speeds) to FILE; the suffix is the format")
+    p.add_argument("--format", help=argparse.SUPPRESS)  # (its figure was FILE.png beside --out: issue 28)
+    p.add_argument("--force", action="store_true", help="with --out / --plot: overwrite existing files")
     return p
 
 
@@ -54,20 +56,22 @@ def run(args) -> int:
 
     from simulator.analysis.bifurcation import bifurcation
     from simulator.errors import InputError
-    from simulator.io.files import check_output_path
+    from simulator.io.files import check_figure_path, check_output_path
 
     s = resolved_scenario(args)  # with --nonlinear's contact (common.nonlinear_overrides)
     speeds = parse_speeds(args.speeds)
     if not (args.resolution > 0) or args.resolution > 10:
         raise InputError(f"--resolution {args.resolution!r} km/h must be > 0 and at most 10")
-    fig = None
+    if args.format is not None:
+        raise InputError(f"--format {args.format!r}: the figure is --plot FILE.png|pdf|svg (its suffix is the format), "
+                         "as in every command that draws one figure; --out writes the diagram file alone")
     if args.out:
         out = Path(args.out)
         if out.suffix.lower() not in (".h5", ".hdf5"):
             raise InputError(f"--out {args.out!r}: the diagram file must end in .h5")
-        fig = out.with_suffix(f".{args.format}")
         check_output_path(out, force=args.force)
-        check_output_path(fig, force=args.force, what="figure")
+    if args.plot:
+        check_figure_path(args.plot, force=args.force, what="--plot")
     from simulator.cli.common import progress_bar
 
     bar = progress_bar(args, 2 * len(speeds), "speeds")
@@ -85,13 +89,20 @@ def run(args) -> int:
             bar.close()
     d = result.as_dict()
     text = table(d)
+    written = []
     if args.out:
         from simulator.io.curves import write_bifurcation
-        from simulator.plotting import plot_bifurcation
 
         write_bifurcation(args.out, d, {"scenario": s.to_toml(), "speeds_km_h": list(speeds)}, force=args.force)
-        plot_bifurcation(fig, d)
-        d["out"] = [str(args.out), str(fig)]
-        text += f"\nwrote {args.out} and {fig}"
+        written.append(str(args.out))
+        d["out"] = str(args.out)
+    if args.plot:
+        from simulator.plotting import plot_bifurcation
+
+        plot_bifurcation(args.plot, d)
+        written.append(str(args.plot))
+        d["plot"] = str(args.plot)
+    if written:
+        text += "\nwrote " + " and ".join(written)
     emit(args, d, text)
     return 0
