@@ -610,6 +610,23 @@ SUSPENSION_NONZERO = ((0, 0), (0, 2), (0, 4), (1, 1), (1, 2), (1, 3), (1, 4), (1
 LAWS = {"linear": "linear", "vermeulen-johnson": "vj", "polach": "polach"}
 
 
+#: The saturation's constants, written into both generated files (the Y32's kernels and the table kernels).
+SATURATION_CONSTANTS = '''THIRD = 1.0 / 3.0
+NINTH_THIRD = 1.0 / 27.0
+QUARTER_PI = 0.25 * math.pi
+# arctan by Cephes' range reduction (tan(3 pi/8), tan(pi/8), pi/2, pi/4), then on |x| <= tan(pi/8)
+# arctan x = x (1 + w P(w) / Q(w)), w = x^2: P, Q of degree 3 (Q(0) = 1), from
+# scripts/fit_atan_rational.py (least squares on the relative error of arctan; 5.1e-16 on the range)
+T3P8 = 2.41421356237309504880
+TP8 = 0.41421356237309504880
+PIO2 = 1.57079632679489661923
+PIO4 = 7.85398163397448309616e-1
+ATAN_P0, ATAN_P1, ATAN_P2, ATAN_P3 = (-0.3333333333331273, -0.3876873084883148, -0.09782529993088593,
+                                      -0.0009281316626099974)
+ATAN_Q1, ATAN_Q2, ATAN_Q3 = (1.76306192536776, 0.9227416316518791, 0.1341646050109196)
+'''
+
+
 def _contact(w: _Code, law: str, tag: str, y: str, a: str, yd: str, ad: str, eta: str, indent: int) -> None:
     """Lateral force ``lat{tag}`` (2 F_y minus the flange force) and yaw moment ``yaw{tag}`` (2 e F_x) of a wheelset.
 
@@ -687,20 +704,7 @@ def gen_nonlinear_rk4(w: _Code, law: str) -> None:
 # z = [x (12), u (2), q'' (6), guiding forces (2)] at the start of every step
 # ------------------------------------------------------------------------------
 SUSPENSION_NONZERO = %s
-THIRD = 1.0 / 3.0
-NINTH_THIRD = 1.0 / 27.0
-QUARTER_PI = 0.25 * math.pi
-# arctan by Cephes' range reduction (tan(3 pi/8), tan(pi/8), pi/2, pi/4), then on |x| <= tan(pi/8)
-# arctan x = x (1 + w P(w) / Q(w)), w = x^2: P, Q of degree 3 (Q(0) = 1), from
-# scripts/fit_atan_rational.py (least squares on the relative error of arctan; 5.1e-16 on the range)
-T3P8 = 2.41421356237309504880
-TP8 = 0.41421356237309504880
-PIO2 = 1.57079632679489661923
-PIO4 = 7.85398163397448309616e-1
-ATAN_P0, ATAN_P1, ATAN_P2, ATAN_P3 = (-0.3333333333331273, -0.3876873084883148, -0.09782529993088593,
-                                      -0.0009281316626099974)
-ATAN_Q1, ATAN_Q2, ATAN_Q3 = (1.76306192536776, 0.9227416316518791, 0.1341646050109196)
-''') % (repr(SUSPENSION_NONZERO),))
+%s''') % (repr(SUSPENSION_NONZERO), SATURATION_CONSTANTS))
         w("")
         w("")
         w("@njit(**_JIT)")
@@ -1160,18 +1164,6 @@ TABLE_LAWS = {"linear": 0, "vj": 1, "polach": 2}
 #: 1 / cos delta_R at the node, then the same four's forward differences to the next node.
 TABLE_COLUMNS = 4
 
-#: The constants of the table kernels' saturation (as those of simulator/engine/_kernels.py).
-TABLE_CONSTANTS = '''THIRD = 1.0 / 3.0
-NINTH_THIRD = 1.0 / 27.0
-QUARTER_PI = 0.25 * math.pi
-T3P8 = 2.41421356237309504880
-TP8 = 0.41421356237309504880
-PIO2 = 1.57079632679489661923
-PIO4 = 7.85398163397448309616e-1
-ATAN_P0, ATAN_P1, ATAN_P2, ATAN_P3 = (-0.3333333333331273, -0.3876873084883148, -0.09782529993088593,
-                                      -0.0009281316626099974)
-ATAN_Q1, ATAN_Q2, ATAN_Q3 = (1.76306192536776, 0.9227416316518791, 0.1341646050109196)'''
-
 #: The table kernels' gather: the rows of every wheelset's d (clamped to the table; NaN reads row 0).
 TABLE_ROWS = '''
 
@@ -1404,7 +1396,7 @@ def generate_vehicles(lanes: int = 32) -> str:
     w("TABLE_PATTERNS = " + repr({t: tuple(s[2]) for t, s in tables.items()}))
     w("#: creep-law suffix -> simulator.model.contact.CREEP_LAWS code.")
     w("TABLE_LAWS = " + repr(TABLE_LAWS))
-    w(TABLE_CONSTANTS)
+    w(SATURATION_CONSTANTS.rstrip("\n"))
     w(TABLE_ROWS)
     for tag, (n, K, pa, coords, n_q, _) in tables.items():
         for law in TABLE_LAWS:

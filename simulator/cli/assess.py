@@ -82,7 +82,7 @@ def run(args) -> int:
     from pathlib import Path
 
     from simulator.analysis.assessment import CRITERIA, assess, criterion_outputs
-    from simulator.cli.common import progress_bar, stop_on_signals
+    from simulator.cli.common import progress as bar_of, stop_on_signals
     from simulator.errors import InputError
     from simulator.io.files import check_figure_path, check_output_path
 
@@ -101,20 +101,9 @@ def run(args) -> int:
         check_output_path(out, force=args.force)
     if args.plot:
         check_figure_path(args.plot, force=args.force, what="--plot")
-    bar = progress_bar(args, len(speeds), "speeds")
-
-    def progress(done, total):
-        if bar is not None:
-            bar.n = done
-            bar.refresh()
-
-    try:
-        with stop_on_signals() as interrupted:
-            result = assess(s, [v / 3.6 for v in speeds], args.assessment, threads=args.threads, progress=progress,
-                            interrupted=interrupted)
-    finally:
-        if bar is not None:
-            bar.close()
+    with bar_of(args, "speeds", len(speeds)) as step, stop_on_signals() as interrupted:
+        result = assess(s, [v / 3.6 for v in speeds], args.assessment, threads=args.threads, progress=step,
+                        interrupted=interrupted)
     d = result.as_dict(per_realisation=args.per_realisation)
     text = table(d)
     if args.out:

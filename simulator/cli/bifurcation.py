@@ -72,21 +72,11 @@ def run(args) -> int:
         check_output_path(out, force=args.force)
     if args.plot:
         check_figure_path(args.plot, force=args.force, what="--plot")
-    from simulator.cli.common import progress_bar
+    from simulator.cli.common import progress as bar_of
 
-    bar = progress_bar(args, 2 * len(speeds), "speeds")
-
-    def progress(done, total):
-        if bar is not None:
-            bar.n = done
-            bar.refresh()
-
-    try:
+    with bar_of(args, "speeds", 2 * len(speeds)) as step:
         result = bifurcation(s.vehicle_model, s.contact, [v / 3.6 for v in speeds], resolution_km_h=args.resolution,
-                             progress=progress)
-    finally:
-        if bar is not None:
-            bar.close()
+                             progress=step)
     d = result.as_dict()
     text = table(d)
     written = []

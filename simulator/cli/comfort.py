@@ -63,7 +63,7 @@ def run(args) -> int:
     from pathlib import Path
 
     from simulator.analysis.comfort import comfort, floor_points
-    from simulator.cli.common import progress_bar, stop_on_signals
+    from simulator.cli.common import progress as bar_of, stop_on_signals
     from simulator.errors import InputError
     from simulator.io.files import check_figure_path, check_output_path
 
@@ -76,20 +76,9 @@ def run(args) -> int:
         check_output_path(args.out, force=args.force)
     if args.plot:
         check_figure_path(args.plot, force=args.force)
-    bar = progress_bar(args, len(speeds), "speeds")
-
-    def progress(done, total):
-        if bar is not None:
-            bar.n = done
-            bar.refresh()
-
-    try:
-        with stop_on_signals() as interrupted:
-            study = comfort(s, [v / 3.6 for v in speeds], args.window, threads=args.threads, progress=progress,
-                            interrupted=interrupted, keep_raw=bool(args.out))
-    finally:
-        if bar is not None:
-            bar.close()
+    with bar_of(args, "speeds", len(speeds)) as step, stop_on_signals() as interrupted:
+        study = comfort(s, [v / 3.6 for v in speeds], args.window, threads=args.threads, progress=step,
+                        interrupted=interrupted, keep_raw=bool(args.out))
     d = study.as_dict()
     text = table(d)
     written = []

@@ -1309,6 +1309,9 @@ TABLE_LAWS = {'linear': 0, 'vj': 1, 'polach': 2}
 THIRD = 1.0 / 3.0
 NINTH_THIRD = 1.0 / 27.0
 QUARTER_PI = 0.25 * math.pi
+# arctan by Cephes' range reduction (tan(3 pi/8), tan(pi/8), pi/2, pi/4), then on |x| <= tan(pi/8)
+# arctan x = x (1 + w P(w) / Q(w)), w = x^2: P, Q of degree 3 (Q(0) = 1), from
+# scripts/fit_atan_rational.py (least squares on the relative error of arctan; 5.1e-16 on the range)
 T3P8 = 2.41421356237309504880
 TP8 = 0.41421356237309504880
 PIO2 = 1.57079632679489661923
