@@ -1253,7 +1253,7 @@ def gen_vehicle_table_rk4(w: _Code, tag: str, n: int, K: int, pa, coords, n_q: i
     w(f'"""One block of LANES lanes of :func:`{name}`."""', 1)
     w("l0 = blk * LANES", 1)
     w("ny = sumsq.shape[0]", 1)
-    for arr, rows in (("xs", n), ("st", n), ("acc", n), ("zs", nz), ("u0", K), ("uh", K), ("u1", K), ("dd", K),
+    for arr, rows in (("xs", n), ("st", n), ("acc", n), ("zs", nz), ("u", K), ("uh", K), ("u1", K), ("dd", K),
                       ("tb", K * C)):
         w(f"{arr} = np.empty(({rows}, LANES))", 1)
     w("y = np.empty(LANES)", 1)
@@ -1278,7 +1278,7 @@ def gen_vehicle_table_rk4(w: _Code, tag: str, n: int, K: int, pa, coords, n_q: i
     w("top = tab.shape[0] - 1.0; kmax = tab.shape[0] - 2", 1)
     w("h = dt; h2 = 0.5 * dt; h6 = dt / 6.0", 1)
     w("for k in range(n_steps):", 1)
-    w("_read_inputs(u0, eta, offs, 2 * k, l0)", 2)
+    w("_read_inputs(u, eta, offs, 2 * k, l0)", 2)
     w("_read_inputs(uh, eta, offs, 2 * k + 1, l0)", 2)
     w("_read_inputs(u1, eta, offs, 2 * k + 2, l0)", 2)
     w("if want_states:", 2)
@@ -1287,13 +1287,10 @@ def gen_vehicle_table_rk4(w: _Code, tag: str, n: int, K: int, pa, coords, n_q: i
     w("states[k, i, l0 + l] = xs[i, l]", 5)
     w("if want_vmax:", 2)
     w("for l in range(LANES):", 3)
-    for j, (iy, ip) in enumerate(coords):
-        w(f"dv = abs(xs[{iy}, l] - u0[{j}, l])", 4)
-        w("vm0[l] = dv if dv > vm0[l] else vm0[l]", 4)
-        w(f"dv = abs(xs[{n_q + iy}, l] * inv_v - xs[{ip}, l])", 4)
-        w("vm1[l] = dv if dv > vm1[l] else vm1[l]", 4)
+    _v_vmax(w, K, lambda kind, j: {"y": f"xs[{coords[j][0]}, l]", "yd": f"xs[{n_q + coords[j][0]}, l]",
+                                    "psi": f"xs[{coords[j][1]}, l]"}[kind], 4)
     w("for l in range(LANES):", 2)
-    w("; ".join(f"dd[{j}, l] = xs[{coords[j][0]}, l] - u0[{j}, l]" for j in range(K)), 3)
+    w("; ".join(f"dd[{j}, l] = xs[{coords[j][0]}, l] - u[{j}, l]" for j in range(K)), 3)
     nxt = {1: ("h2", "uh"), 2: ("h2", "uh"), 3: ("h", "u1")}
     extra = {}
     for j, (iy, ip) in enumerate(coords):
@@ -1322,7 +1319,7 @@ def gen_vehicle_table_rk4(w: _Code, tag: str, n: int, K: int, pa, coords, n_q: i
             terms = [f"a{i}_{j} * x{j}" for j in rows_a[i]]
             w(f"k{i} = " + (_sum(terms) if terms else "0.0") + extra.get(i, ""), ind)
         if stage == 1:
-            zvals = [f"x{i}" for i in range(n)] + [f"u0[{j}, l]" for j in range(K)] + \
+            zvals = [f"x{i}" for i in range(n)] + [f"u[{j}, l]" for j in range(K)] + \
                 [f"k{i}" for i in range(n)] + [f"lat{j}" for j in range(K)]
             for jz, val in enumerate(zvals):
                 w(f"zs[{jz}, l] = {val}", ind)

@@ -1350,7 +1350,7 @@ def _vx_table_rk4_linear_y32_bogie_block(blk, x, eta, offs, n_steps, a, cw, k_a,
     st = np.empty((12, LANES))
     acc = np.empty((12, LANES))
     zs = np.empty((28, LANES))
-    u0 = np.empty((2, LANES))
+    u = np.empty((2, LANES))
     uh = np.empty((2, LANES))
     u1 = np.empty((2, LANES))
     dd = np.empty((2, LANES))
@@ -1386,7 +1386,7 @@ def _vx_table_rk4_linear_y32_bogie_block(blk, x, eta, offs, n_steps, a, cw, k_a,
     top = tab.shape[0] - 1.0; kmax = tab.shape[0] - 2
     h = dt; h2 = 0.5 * dt; h6 = dt / 6.0
     for k in range(n_steps):
-        _read_inputs(u0, eta, offs, 2 * k, l0)
+        _read_inputs(u, eta, offs, 2 * k, l0)
         _read_inputs(uh, eta, offs, 2 * k + 1, l0)
         _read_inputs(u1, eta, offs, 2 * k + 2, l0)
         if want_states:
@@ -1395,16 +1395,16 @@ def _vx_table_rk4_linear_y32_bogie_block(blk, x, eta, offs, n_steps, a, cw, k_a,
                     states[k, i, l0 + l] = xs[i, l]
         if want_vmax:
             for l in range(LANES):
-                dv = abs(xs[2, l] - u0[0, l])
+                dv = abs(xs[2, l] - u[0, l])
                 vm0[l] = dv if dv > vm0[l] else vm0[l]
-                dv = abs(xs[8, l] * inv_v - xs[3, l])
+                dv = abs((xs[8, l]) * inv_v - (xs[3, l]))
                 vm1[l] = dv if dv > vm1[l] else vm1[l]
-                dv = abs(xs[4, l] - u0[1, l])
+                dv = abs(xs[4, l] - u[1, l])
                 vm0[l] = dv if dv > vm0[l] else vm0[l]
-                dv = abs(xs[10, l] * inv_v - xs[5, l])
+                dv = abs((xs[10, l]) * inv_v - (xs[5, l]))
                 vm1[l] = dv if dv > vm1[l] else vm1[l]
         for l in range(LANES):
-            dd[0, l] = xs[2, l] - u0[0, l]; dd[1, l] = xs[4, l] - u0[1, l]
+            dd[0, l] = xs[2, l] - u[0, l]; dd[1, l] = xs[4, l] - u[1, l]
         # stage 1: the table at every wheelset's d, then the forces and the update
         _table_rows(dd, tab, tab_d0, tab_inv_h, top, kmax, tb)
         for l in range(LANES):
@@ -1451,8 +1451,8 @@ def _vx_table_rk4_linear_y32_bogie_block(blk, x, eta, offs, n_steps, a, cw, k_a,
             zs[9, l] = x9
             zs[10, l] = x10
             zs[11, l] = x11
-            zs[12, l] = u0[0, l]
-            zs[13, l] = u0[1, l]
+            zs[12, l] = u[0, l]
+            zs[13, l] = u[1, l]
             zs[14, l] = k0
             zs[15, l] = k1
             zs[16, l] = k2
@@ -1700,7 +1700,7 @@ def _vx_table_rk4_vj_y32_bogie_block(blk, x, eta, offs, n_steps, a, cw, k_a, k_s
     st = np.empty((12, LANES))
     acc = np.empty((12, LANES))
     zs = np.empty((28, LANES))
-    u0 = np.empty((2, LANES))
+    u = np.empty((2, LANES))
     uh = np.empty((2, LANES))
     u1 = np.empty((2, LANES))
     dd = np.empty((2, LANES))
@@ -1736,7 +1736,7 @@ def _vx_table_rk4_vj_y32_bogie_block(blk, x, eta, offs, n_steps, a, cw, k_a, k_s
     top = tab.shape[0] - 1.0; kmax = tab.shape[0] - 2
     h = dt; h2 = 0.5 * dt; h6 = dt / 6.0
     for k in range(n_steps):
-        _read_inputs(u0, eta, offs, 2 * k, l0)
+        _read_inputs(u, eta, offs, 2 * k, l0)
         _read_inputs(uh, eta, offs, 2 * k + 1, l0)
         _read_inputs(u1, eta, offs, 2 * k + 2, l0)
         if want_states:
@@ -1745,16 +1745,16 @@ def _vx_table_rk4_vj_y32_bogie_block(blk, x, eta, offs, n_steps, a, cw, k_a, k_s
                     states[k, i, l0 + l] = xs[i, l]
         if want_vmax:
             for l in range(LANES):
-                dv = abs(xs[2, l] - u0[0, l])
+                dv = abs(xs[2, l] - u[0, l])
                 vm0[l] = dv if dv > vm0[l] else vm0[l]
-                dv = abs(xs[8, l] * inv_v - xs[3, l])
+                dv = abs((xs[8, l]) * inv_v - (xs[3, l]))
                 vm1[l] = dv if dv > vm1[l] else vm1[l]
-                dv = abs(xs[4, l] - u0[1, l])
+                dv = abs(xs[4, l] - u[1, l])
                 vm0[l] = dv if dv > vm0[l] else vm0[l]
-                dv = abs(xs[10, l] * inv_v - xs[5, l])
+                dv = abs((xs[10, l]) * inv_v - (xs[5, l]))
                 vm1[l] = dv if dv > vm1[l] else vm1[l]
         for l in range(LANES):
-            dd[0, l] = xs[2, l] - u0[0, l]; dd[1, l] = xs[4, l] - u0[1, l]
+            dd[0, l] = xs[2, l] - u[0, l]; dd[1, l] = xs[4, l] - u[1, l]
         # stage 1: the table at every wheelset's d, then the forces and the update
         _table_rows(dd, tab, tab_d0, tab_inv_h, top, kmax, tb)
         for l in range(LANES):
@@ -1813,8 +1813,8 @@ def _vx_table_rk4_vj_y32_bogie_block(blk, x, eta, offs, n_steps, a, cw, k_a, k_s
             zs[9, l] = x9
             zs[10, l] = x10
             zs[11, l] = x11
-            zs[12, l] = u0[0, l]
-            zs[13, l] = u0[1, l]
+            zs[12, l] = u[0, l]
+            zs[13, l] = u[1, l]
             zs[14, l] = k0
             zs[15, l] = k1
             zs[16, l] = k2
@@ -2098,7 +2098,7 @@ def _vx_table_rk4_polach_y32_bogie_block(blk, x, eta, offs, n_steps, a, cw, k_a,
     st = np.empty((12, LANES))
     acc = np.empty((12, LANES))
     zs = np.empty((28, LANES))
-    u0 = np.empty((2, LANES))
+    u = np.empty((2, LANES))
     uh = np.empty((2, LANES))
     u1 = np.empty((2, LANES))
     dd = np.empty((2, LANES))
@@ -2135,7 +2135,7 @@ def _vx_table_rk4_polach_y32_bogie_block(blk, x, eta, offs, n_steps, a, cw, k_a,
     top = tab.shape[0] - 1.0; kmax = tab.shape[0] - 2
     h = dt; h2 = 0.5 * dt; h6 = dt / 6.0
     for k in range(n_steps):
-        _read_inputs(u0, eta, offs, 2 * k, l0)
+        _read_inputs(u, eta, offs, 2 * k, l0)
         _read_inputs(uh, eta, offs, 2 * k + 1, l0)
         _read_inputs(u1, eta, offs, 2 * k + 2, l0)
         if want_states:
@@ -2144,16 +2144,16 @@ def _vx_table_rk4_polach_y32_bogie_block(blk, x, eta, offs, n_steps, a, cw, k_a,
                     states[k, i, l0 + l] = xs[i, l]
         if want_vmax:
             for l in range(LANES):
-                dv = abs(xs[2, l] - u0[0, l])
+                dv = abs(xs[2, l] - u[0, l])
                 vm0[l] = dv if dv > vm0[l] else vm0[l]
-                dv = abs(xs[8, l] * inv_v - xs[3, l])
+                dv = abs((xs[8, l]) * inv_v - (xs[3, l]))
                 vm1[l] = dv if dv > vm1[l] else vm1[l]
-                dv = abs(xs[4, l] - u0[1, l])
+                dv = abs(xs[4, l] - u[1, l])
                 vm0[l] = dv if dv > vm0[l] else vm0[l]
-                dv = abs(xs[10, l] * inv_v - xs[5, l])
+                dv = abs((xs[10, l]) * inv_v - (xs[5, l]))
                 vm1[l] = dv if dv > vm1[l] else vm1[l]
         for l in range(LANES):
-            dd[0, l] = xs[2, l] - u0[0, l]; dd[1, l] = xs[4, l] - u0[1, l]
+            dd[0, l] = xs[2, l] - u[0, l]; dd[1, l] = xs[4, l] - u[1, l]
         # stage 1: the table at every wheelset's d, then the forces and the update
         _table_rows(dd, tab, tab_d0, tab_inv_h, top, kmax, tb)
         for l in range(LANES):
@@ -2260,8 +2260,8 @@ def _vx_table_rk4_polach_y32_bogie_block(blk, x, eta, offs, n_steps, a, cw, k_a,
             zs[9, l] = x9
             zs[10, l] = x10
             zs[11, l] = x11
-            zs[12, l] = u0[0, l]
-            zs[13, l] = u0[1, l]
+            zs[12, l] = u[0, l]
+            zs[13, l] = u[1, l]
             zs[14, l] = k0
             zs[15, l] = k1
             zs[16, l] = k2

@@ -270,15 +270,13 @@ class VehicleNonlinearModel:
                 kernel(x_k, eta_k, m["offs"], n_steps, m["a"], m["cw"], c.polach_k_a, c.polach_k_s, m["r"], self.dt,
                        out_k, st_k, sq_k, vm_k, want_out, want_states, want_vmax, 1.0 / self.speed, m["tab"],
                        m["tab_d0"], m["tab_inv_h"])
-
-            return run_lanes(call, 2, len(self.outputs), "rk4", eta, n_a, x, n_steps, out=out, states=states,
-                             sumsq=sumsq, vmax=vmax, threads=threads, n_states=self.model.n_states)
-
-        def call(x_k, eta_k, n_a, n_steps, out_k, st_k, sq_k, vm_k, want_out, want_states, want_vmax):
-            _generic_kernels.nonlinear_rk4_chunk(x_k, eta_k, m["offs"], n_steps, m["a"], m["wy"], m["wpsi"],
-                                                 self.model.n_q, m["cw"], law, c.polach_k_a, c.polach_k_s, m["r"],
-                                                 self.dt, out_k, st_k, sq_k, vm_k, want_out, want_states, want_vmax,
-                                                 1.0 / self.speed, m["tab"], m["tab_d0"], m["tab_inv_h"])
+        else:
+            def call(x_k, eta_k, n_a, n_steps, out_k, st_k, sq_k, vm_k, want_out, want_states, want_vmax):
+                _generic_kernels.nonlinear_rk4_chunk(x_k, eta_k, m["offs"], n_steps, m["a"], m["wy"], m["wpsi"],
+                                                     self.model.n_q, m["cw"], law, c.polach_k_a, c.polach_k_s,
+                                                     m["r"], self.dt, out_k, st_k, sq_k, vm_k, want_out,
+                                                     want_states, want_vmax, 1.0 / self.speed, m["tab"],
+                                                     m["tab_d0"], m["tab_inv_h"])
 
         return run_lanes(call, 2, len(self.outputs), "rk4", eta, n_a, x, n_steps, out=out, states=states,
                          sumsq=sumsq, vmax=vmax, threads=threads, n_states=self.model.n_states)
