@@ -6,7 +6,9 @@ exists. A signal is recorded (:func:`received`) and then:
 * inside :func:`critical` (a writer creating its layout or storing a block) it
   waits until the section ends, so a file is never left half-made;
 * while a run polls (:func:`polling`: the engine checks :func:`requested` between
-  chunks and stops with its partial file consistent) nothing more happens;
+  chunks and stops with its partial file consistent) nothing more happens until the next poll
+  (:func:`check` in every long loop), or the end of the section, which then raises (a signal after
+  the last poll was lost: ``bogie sweep`` ran on and exited 0, issue 28);
 * elsewhere it raises KeyboardInterrupt at once.
 
 A second signal always raises at once. Raising inside a garbage-collector
@@ -79,6 +81,13 @@ def received() -> int | None:
     return _received[0] if _received else None
 
 
+def check() -> None:
+    """Raise KeyboardInterrupt if a signal has arrived: the poll of a long loop (a no-op where no signal
+    handler of :func:`install` is in place, as on a Dask worker or in a library call)."""
+    if _received:
+        raise KeyboardInterrupt
+
+
 def exit_status() -> int:
     """128 + the first signal's number (130 for SIGINT, 143 for SIGTERM); 130 when none was recorded."""
     return 128 + int(_received[0]) if _received else 130
@@ -104,3 +113,5 @@ def polling():
         yield requested
     finally:
         _depth["polling"] -= 1
+    if _received and _installed and _depth["critical"] == 0 and _depth["polling"] == 0:
+        raise KeyboardInterrupt  # a signal after the section's last poll still stops the command

@@ -205,6 +205,16 @@ def test_failed_cluster_run_leaves_a_partial_that_resume_completes(client, scena
     assert partial.exists() and not broken.exists() and not (tmp_path / "broken.h5.parts").exists()
     with open_run(partial, allow_partial=True) as run:
         assert not run.complete and run.completed_realisations == 2
+    # the stored block's validity maxima, which --resume starts from (issue 28): the first task's own
+    import h5py
+
+    from simulator.engine.ensemble import run_ensemble
+    from simulator.engine.plan import plan_from_scenario
+
+    first = run_ensemble(plan_from_scenario(s), stop=2)
+    with h5py.File(partial) as f:
+        stored = tuple(f["statistics"].attrs[a] for a in ("max_wheelset_lateral_displacement_m", "max_creepage"))
+    assert stored == (first.max_wheelset_displacement, first.max_creepage)
     assert main(["simulate", smoke, "--realisations", "6", "--quiet", "--out", str(broken), "--resume"]) == 0
     capsys.readouterr()
     ref, ref_welch = _datasets(local)
@@ -212,6 +222,9 @@ def test_failed_cluster_run_leaves_a_partial_that_resume_completes(client, scena
     for name in ("output/frame_acceleration_rear", "input/eta_rear", "statistics/mean_square", "statistics/rms",
                  "statistics/welch/psd_sum"):
         assert np.array_equal(got[name], ref[name]), name
+    with h5py.File(local) as fa, h5py.File(broken) as fb:
+        for a in ("max_wheelset_lateral_displacement_m", "max_creepage"):
+            assert fb["statistics"].attrs[a] == fa["statistics"].attrs[a], a
 
 
 def _free_port() -> int:

@@ -118,7 +118,7 @@ def test_round_trip(tmp_path, store, float32, compression):
     tol = 1e-6 if float32 else 0.0
     with open_run(path) as run:
         m = run.metadata
-        assert m["format"] == "bogie-hunting-run" and m["format_version"] == 3
+        assert m["format"] == "bogie-hunting-run" and m["format_version"] == 4
         assert m["outputs"] == ACC
         assert m["complete"] is True and m["completed_realisations"] == N_R and m["realisations"] == N_R
         assert m["seed"] == 3 and m["dt_s"] == DT and m["store"] == store and m["method"] == "rk4"
@@ -219,7 +219,7 @@ def test_plain_h5py_following_the_format_doc(tmp_path):
     """Reads the file exactly as docs/file-format.md describes, with h5py only."""
     path = write_run(tmp_path / "run.h5")
     with h5py.File(path, "r") as f:
-        assert f.attrs["format"] == "bogie-hunting-run" and f.attrs["format_version"] <= 3
+        assert f.attrs["format"] == "bogie-hunting-run" and f.attrs["format_version"] <= 4
         assert bool(f.attrs["complete"])
         dt = f.attrs["dt_s"]
         t = f["time"][:]
@@ -374,8 +374,8 @@ def test_other_files(tmp_path):
     _one_line_input_error(plain, "without a 'format' attribute")
     newer = write_run(tmp_path / "newer.h5")
     with h5py.File(newer, "r+") as f:
-        f.attrs["format_version"] = 4
-    _one_line_input_error(newer, "version 4; this bogie-hunting reads versions up to 3")
+        f.attrs["format_version"] = 5
+    _one_line_input_error(newer, "version 5; this bogie-hunting reads versions up to 4")
     _one_line_input_error(tmp_path / "missing.h5", "does not exist")
 
 
@@ -569,6 +569,7 @@ def test_version_1_run_files_are_read(tmp_path, capsys):
     out = tmp_path / "e.h5"
     assert export_main(str(V1), "--out", str(out), "--channels", "rear", "--quiet") == 0
     with open_run(out) as e:
-        # an export is written in the current format (3 since vehicles as data) with the current names
-        assert e.version == 3 and list(e.channels) == ["frame_acceleration_rear"]
+        # an export is written in the current format (4 since issue 28's whole-record mean squares) with the
+        # current names
+        assert e.version == 4 and list(e.channels) == ["frame_acceleration_rear"]
         np.testing.assert_array_equal(e.read("frame_acceleration_rear", 1), a)

@@ -40,8 +40,8 @@ from simulator.signals.decimation import Decimator, StreamingFIRDecimator
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 V1_FILE = ROOT / "tests" / "data" / "run_v1.h5"
-KEYS = {"mean_square", "welch_frequency", "welch_psd", "welch_band_mean_square", "welch_nperseg",
-        "welch_segments", "welch_decimation"}
+KEYS = {"mean_square", "history_mean_square", "history_channels", "welch_frequency", "welch_psd",
+        "welch_band_mean_square", "welch_nperseg", "welch_segments", "welch_decimation"}
 
 
 def _exact(message):
@@ -164,6 +164,11 @@ def test_statistics_are_the_mean_squares_and_scipys_welch_of_every_record(monkey
     got = statistics_from_histories(_Run(hist), plan)
     ms, f, P, band_ms, segments = _expected(hist, OUTPUTS, dt, N, 1, band)
     assert set(got) == KEYS
+    # every stored history's whole-record mean square (format 4), from the float32 values as stored
+    assert got["history_channels"] == [f"output/{n}" for n in hist]
+    np.testing.assert_allclose(got["history_mean_square"],
+                               np.stack([np.mean(h.astype(float) ** 2, axis=1) for h in hist.values()], axis=1),
+                               rtol=1e-12)
     assert segments == 11  # (200 - 32) // 16 + 1
     np.testing.assert_allclose(got["welch_frequency"], np.arange(N // 2 + 1) / (N * dt), rtol=1e-15)
     np.testing.assert_allclose(got["welch_frequency"], f, rtol=1e-15)

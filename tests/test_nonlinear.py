@@ -420,14 +420,21 @@ def test_nonlinear_run_file_resumes_to_the_same_numbers(tmp_path):
     plan = plan_from_scenario(s)
     ref_path, path = tmp_path / "ref.h5", tmp_path / "run.h5"
     ref_result, _ = run_planned(plan, RunOutput(str(ref_path), "statistics"))
-    calls = {"n": 0}
+    from simulator.io.runs import RunWriter
 
-    def stop_after_first_block():
-        calls["n"] += 1
-        return calls["n"] > 2  # the first block (64 realisations) has 2 chunks of 4096 steps; then stop
+    stored = []
+    end_block = RunWriter.end_block
 
-    with pytest.raises(KeyboardInterrupt):
-        run_planned(plan, RunOutput(str(path), "statistics"), interrupted=stop_after_first_block)
+    def count_blocks(self, block):
+        end_block(self, block)
+        stored.append(block.realisations)
+
+    with pytest.MonkeyPatch.context() as mp:  # the next poll after the first block (64) is stored stops
+        mp.setattr(RunWriter, "end_block", count_blocks)
+        with pytest.raises(KeyboardInterrupt):
+            run_planned(plan, RunOutput(str(path), "statistics"), interrupted=lambda: bool(stored))
+    with h5py.File(f"{path}.partial") as f:
+        assert f.attrs["completed_realisations"] == 64  # the resume below restores a stored block
     result, _ = run_planned(plan, RunOutput(str(path), "statistics", resume=True))
     with h5py.File(ref_path) as a, h5py.File(path) as b:
         for name in ("statistics/mean_square", "statistics/hunting/hunted", "statistics/hunting/onset_s"):

@@ -286,12 +286,55 @@ def test_4_signals_are_deferred_inside_a_critical_section():
         interrupts.uninstall()
     interrupts.install()
     try:
-        with interrupts.polling() as poll:
-            os.kill(os.getpid(), signal.SIGTERM)
-            assert poll()  # a polling run sees it and stops at its next chunk
+        with pytest.raises(KeyboardInterrupt):  # a signal after the last poll still stops (issue 28)
+            with interrupts.polling() as poll:
+                os.kill(os.getpid(), signal.SIGTERM)
+                assert poll()  # a polling run sees it and stops at its next chunk
         assert interrupts.exit_status() == 143
     finally:
         interrupts.uninstall()
+
+
+def test_4_a_sweep_s_frequency_pass_stops_on_a_signal():
+    # Issue 28: the frequency pass of `bogie sweep` never polled, and the signal, recorded inside the
+    # polling section, was dropped at its end: the sweep ran on, printed its table and exited 0. 390
+    # points of about 16 ms each (the helper's measurement): SIGINT after the first table line would
+    # appear must end the command with 130 and no table.
+    p = proc("sweep", ROOT / "scenarios" / "smoke-sweep.toml", "--sweep", "k_x={start=1e6,stop=40e6,step=0.1e6}",
+             "--quiet")
+    time.sleep(3.0)
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=120)
+    assert p.returncode == 130, (p.returncode, err[-500:])
+    assert "interrupted" in err and "k_x" not in out
+
+
+@pytest.mark.parametrize("where", ["contact geometry", "continuation", "serial tasks"])
+def test_4_long_loops_poll_for_a_signal(monkeypatch, where):
+    # Issue 28: loops of seconds that never polled (inside a polling section a signal only sets a flag):
+    # with a signal pending, each stops at its first poll instead of running to its end.
+    from simulator import interrupts
+
+    monkeypatch.setattr(interrupts, "_received", [signal.SIGINT])
+    with pytest.raises(KeyboardInterrupt):
+        if where == "contact geometry":
+            from simulator.io.profiles import SHIPPED_RAIL, SHIPPED_WHEEL, read_profile
+            from simulator.model.contact_geometry import contact_geometry
+
+            contact_geometry(read_profile(SHIPPED_WHEEL), read_profile(SHIPPED_RAIL),
+                             shifts=np.linspace(-1e-3, 1e-3, 5))
+        elif where == "continuation":
+            from simulator.analysis.hunting import Continuation
+            from simulator.engine.plan import plan_from_scenario
+            from simulator.scenario import load_scenario
+
+            plan = plan_from_scenario(load_scenario(SMOKE).with_overrides({"contact.creep_law": "vermeulen-johnson",
+                                                                           "contact.flange_contact": True}))
+            Continuation(plan).sustained(np.zeros((12, 1)))
+        else:
+            from simulator.analysis.sweep import _serial
+
+            _serial(lambda: None, [(), ()])
 
 
 # 5. A run file's embedded scenario may not make the program open files -----------------------------------
@@ -517,12 +560,61 @@ def test_8_edited_attributes_are_refused(capsys, tmp_path, small_run, edit, frag
 @pytest.mark.parametrize("edit, fragment", [
     # issue 28: each of these turned the recomputation off while the histories were x1.5 (or were
     # simply not compared); now the attribute is checked against the data, each with the histories x1.5
-    (lambda f: f.attrs.__setitem__("store", "statistics"), "that its attributes (format_version 3, store 'statistics') do not name"),
+    (lambda f: f.attrs.__setitem__("store", "statistics"), "that its attributes (format_version 4, store 'statistics') do not name"),
     (lambda f: f.attrs.__setitem__("format_version", 1), "that its attributes (format_version 1, store 'histories') do not name"),
     (lambda f: f.attrs.__setitem__("export_of", "other.h5"), "export_of is set, but not export_selection"),
 ])
 def test_8_an_attribute_that_decides_what_is_checked_is_checked(capsys, tmp_path, small_run, edit, fragment):
     run = _edited(tmp_path, small_run, lambda f: (_scale_histories(f, 1.5), edit(f)))
+    code, _, err = cli(capsys, "validate", run)
+    one_line_error(code, err, fragment)
+
+
+def _set_last_samples(name, value):
+    def edit(f):
+        d = f[name]
+        d[:, -1] = value if value is not None else 1000.0 * d[:, -1]
+    return edit
+
+
+@pytest.mark.parametrize("name", ["input/eta_front", "input/eta_rear", "output/frame_acceleration_rear"])
+@pytest.mark.parametrize("value", [None, np.nan, 0.0], ids=["x1000", "nan", "zero"])
+def test_8_every_stored_sample_is_checked(capsys, tmp_path, small_run, name, value):
+    # Issue 28: the last sample of an input lies after the last Welch segment, where nothing compared it
+    # (x1000, NaN or zeros there passed). Format 4 stores every history's whole-record mean square, and
+    # validate recomputes it: one changed sample of one realisation changes its channel's mean square by
+    # far more than the 1e-9 relative the float64 histories' rounding allows (recompute.REL_TOLERANCE).
+    run = _edited(tmp_path, small_run, _set_last_samples(name, value))
+    code, out, err = cli(capsys, "validate", run)
+    assert code == 1 and "INTEGRITY: statistics/history_mean_square" in out and f"({name}, realisation" in out, \
+        out + err
+
+
+@pytest.fixture(scope="module")
+def filter_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("filter") / "run.h5"
+    assert main(["simulate", SMOKE, "--set", "track.method=filter", "--out", str(out), "--quiet"]) == 0
+    return out
+
+
+@pytest.mark.parametrize("name", ["output/frame_acceleration_rear", "input/eta_front"])
+def test_8_every_stored_sample_of_a_filter_track_run_is_checked(capsys, tmp_path, filter_run, name):
+    # Issue 28: a filter track's band statistic is the Welch band integral, so an output sample after the
+    # last Welch segment was compared by nothing either; the whole-record mean square sees it.
+    code, out, _ = cli(capsys, "validate", filter_run)
+    assert "the stored statistics agree" in out, out
+    run = _edited(tmp_path, filter_run, _set_last_samples(name, None))
+    code, out, _ = cli(capsys, "validate", run)
+    assert code == 1 and "INTEGRITY: statistics/history_mean_square" in out and f"({name}, realisation" in out, out
+
+
+@pytest.mark.parametrize("edit, fragment", [
+    (lambda f: f["statistics"].__delitem__("history_mean_square"), "history_mean_square is missing"),
+    (lambda f: f["statistics/history"].__setitem__(0, "output/frame_acceleration_rear"),
+     "does not name the same histories"),
+])
+def test_8_a_format_4_file_without_its_whole_record_check_is_refused(capsys, tmp_path, small_run, edit, fragment):
+    run = _edited(tmp_path, small_run, edit)
     code, _, err = cli(capsys, "validate", run)
     one_line_error(code, err, fragment)
 
@@ -680,8 +772,10 @@ def test_signal_state_does_not_outlive_the_command():
 
     interrupts.install()
     try:
-        with interrupts.polling():  # a run polling: the signal is recorded, not raised
-            os.kill(os.getpid(), signal.SIGTERM)
+        with pytest.raises(KeyboardInterrupt):  # raised at the end of the polling section (issue 28)
+            with interrupts.polling():  # a run polling: the signal is recorded, not raised
+                os.kill(os.getpid(), signal.SIGTERM)
+                assert interrupts.requested()
         assert interrupts.requested()
     finally:
         interrupts.uninstall()
@@ -704,3 +798,45 @@ def test_2_a_refused_distributed_run_leaves_no_parts_directory(tmp_path):
     with pytest.raises(InputError, match="exists"):
         distributed.distributed_run_file(load_scenario(SMOKE), executor=None, out=str(tmp_path / "r.h5"))
     assert sorted(p.name for p in tmp_path.iterdir()) == ["r.h5"]
+
+
+def test_4_a_resumed_run_s_validity_maxima_cover_every_realisation(tmp_path):
+    # Issue 28 ("results that depend on how the run was made"): the largest wheelset displacement and
+    # creepage of a --resume'd run, and the warnings made from them, covered only the resumed rows. The
+    # expected numbers are an uninterrupted run's, bit for bit; the seed puts the largest values in the
+    # stored first block (checked first: the resumed rows alone have smaller ones, else the test could
+    # not see the defect).
+    from simulator.engine.ensemble import run_ensemble
+    from simulator.engine.plan import plan_from_scenario
+    from simulator.scenario import load_scenario
+    from simulator.workflows.runs import RunOutput, run_planned
+
+    plan = plan_from_scenario(load_scenario(SMOKE).with_overrides({"simulation.realisations": 96,
+                                                                   "simulation.seed": 1}))
+    ref, out = tmp_path / "ref.h5", tmp_path / "run.h5"
+    full, _ = run_planned(plan, RunOutput(str(ref), "statistics"))
+    rest = run_ensemble(plan, start=64)  # the rows a resume after the first block (64) recomputes
+    assert rest.max_wheelset_displacement < full.max_wheelset_displacement
+    assert rest.max_creepage < full.max_creepage
+    from simulator.io.runs import RunWriter
+
+    stored = []
+    end_block = RunWriter.end_block
+
+    def count_blocks(self, block):
+        end_block(self, block)
+        stored.append(block.realisations)
+
+    with pytest.MonkeyPatch.context() as mp:  # the next poll after the first block is stored stops the run
+        mp.setattr(RunWriter, "end_block", count_blocks)
+        with pytest.raises(KeyboardInterrupt):
+            run_planned(plan, RunOutput(str(out), "statistics"), interrupted=lambda: bool(stored))
+    with h5py.File(f"{out}.partial") as f:
+        assert f.attrs["completed_realisations"] == 64
+    resumed, _ = run_planned(plan, RunOutput(str(out), "statistics", resume=True))
+    assert (resumed.max_wheelset_displacement, resumed.max_creepage) == \
+        (full.max_wheelset_displacement, full.max_creepage)
+    assert resumed.warnings == full.warnings
+    with h5py.File(ref) as a, h5py.File(out) as b:
+        for attr in ("max_wheelset_lateral_displacement_m", "max_creepage"):  # docs/file-format.md
+            assert b["statistics"].attrs[attr] == a["statistics"].attrs[attr], attr

@@ -33,6 +33,7 @@ import math
 
 import numpy as np
 
+from simulator import interrupts
 from simulator.errors import InputError
 
 #: The criteria by method: (criterion key, its two outputs, unit, limit key).
@@ -486,6 +487,7 @@ def assess(scenario, speeds_m_s, method: str = "both", *, threads=None, progress
     points = []
     for i, v in enumerate(speeds):
         points.append(assess_speed(scenario, v, methods, threads=threads, interrupted=interrupted))
+        interrupts.check()  # (a speed's filtering and sliding windows after its run's last poll)
         if progress is not None:
             progress(i + 1, len(speeds))
     model = "linear" if scenario.contact.is_linear else "nonlinear contact"

@@ -78,6 +78,7 @@ import math
 
 import numpy as np
 
+from simulator import interrupts
 from simulator.errors import InputError
 from simulator.signals.comfort import EN12299_WINDOW_S, NMV_FACTOR
 
@@ -291,6 +292,7 @@ def _autocovariance(f: np.ndarray, w: np.ndarray, G: np.ndarray, n: int, dt: flo
     kb = np.arange(B)[:, None] * theta[None, :]
     C, S = np.cos(kb), np.sin(kb)
     for k0 in range(0, n, B):
+        interrupts.check()  # (a long window: seconds)
         a = k0 * theta
         rows = min(B, n - k0)
         ca, sa = np.cos(a), np.sin(a)
@@ -712,13 +714,14 @@ class ComfortStudy:
 
 
 def comfort_task(scenario_text: str, overrides: dict, window_s: float = EN12299_WINDOW_S,
-                 threads: int | None = None) -> dict:
+                 threads: int | None = None, interrupted=None) -> dict:
     """One sweep point's comfort at its own speed (pure: scenario text and overrides in, the JSON of
     :meth:`ComfortPoint.as_dict` out), for ``bogie sweep --comfort`` in process or on a Dask cluster."""
     from simulator.analysis.sweep import point_scenario
 
     s = point_scenario(scenario_text, overrides)
-    return {"overrides": dict(overrides), **comfort_speed(s, s.speed_m_s, window_s, threads=threads).as_dict()}
+    return {"overrides": dict(overrides),
+            **comfort_speed(s, s.speed_m_s, window_s, threads=threads, interrupted=interrupted).as_dict()}
 
 
 def comfort(scenario, speeds_m_s, window_s: float = EN12299_WINDOW_S, *, threads=None, progress=None,
@@ -743,7 +746,10 @@ def comfort(scenario, speeds_m_s, window_s: float = EN12299_WINDOW_S, *, threads
             raise InputError(f"no speed of {', '.join(f'{v * 3.6:g}' for v in speeds)} km/h is below the linear "
                              f"critical speed {vc.speed * 3.6:.2f} km/h: the linear model has no stationary "
                              "response there (lower the speeds, or use --nonlinear)")
-    setups = [setup_speed(scenario, v, window_s) for v in speeds]  # every speed checked before any run
+    setups = []
+    for v in speeds:  # every speed checked before any run (0.5 s a speed on the coach: polled)
+        setups.append(setup_speed(scenario, v, window_s))
+        interrupts.check()
     points = []
     for i, (v, su) in enumerate(zip(speeds, setups)):
         points.append(comfort_speed(scenario, v, window_s, threads=threads, interrupted=interrupted,

@@ -28,6 +28,7 @@ import math
 
 import numpy as np
 
+from simulator import interrupts
 from simulator.analysis.proportions import wilson_interval
 
 #: Default number of cycles of a hunting run.
@@ -81,6 +82,7 @@ class Continuation:
             m = min(chunk, pre - done)
             self.model.advance(eta, self.n_a, x, m, sumsq=scratch)
             done += m
+            interrupts.check()  # 15 s of simulated time per block: polled (issue 28)
         amplitude = np.zeros(n)
         done = 0
         while done < self.n_window:
@@ -88,6 +90,7 @@ class Continuation:
             res = self.model.advance(eta, self.n_a, x, m, states=True, sumsq=scratch)
             amplitude = np.maximum(amplitude, np.abs(res.states[:, self.rows, :]).max(axis=(0, 1)))
             done += m
+            interrupts.check()
         amplitude = np.where(np.isfinite(amplitude), amplitude, np.inf)
         self.seconds += time.perf_counter() - t0
         self.realisations += n

@@ -37,6 +37,15 @@ def has_histories(run, plan) -> bool:
         return False
 
 
+def history_channels(run) -> list[str] | None:
+    """The dataset paths of ``statistics/history_mean_square``'s columns; None where the file has no
+    such dataset (format versions before 4, exports, statistics-only files)."""
+    from simulator.io.runs import stored_history_paths
+
+    f = getattr(run, "file", None)
+    return None if f is None else stored_history_paths(f)
+
+
 def statistics_from_histories(run, plan, stored: dict | None = None) -> dict:
     """The statistics of :attr:`simulator.io.runs.Run.statistics` that validation reads, recomputed.
 
@@ -44,7 +53,9 @@ def statistics_from_histories(run, plan, stored: dict | None = None) -> dict:
     it states its segment length (files of earlier versions used other settings; one that states no
     decimation was not decimated: 1), else the plan's.
 
-    Returns ``mean_square`` (N, n_y), ``welch_frequency``, ``welch_psd`` (n_y + 2, n_f),
+    Returns ``mean_square`` (N, n_y), ``history_mean_square`` (N, n_ch: every stored history's mean
+    square over the whole record, columns ``history_channels``, the file's order where it has them),
+    ``welch_frequency``, ``welch_psd`` (n_y + 2, n_f),
     ``welch_band_mean_square`` (N, n_y + 2), ``welch_nperseg``, ``welch_segments``,
     ``welch_decimation``.
     """
@@ -62,22 +73,39 @@ def statistics_from_histories(run, plan, stored: dict | None = None) -> dict:
                                channels=acc.channels, units=acc.units,
                                decimation=int(stored.get("welch_decimation", 1)))
     ms = np.empty((n_r, len(names)))
+    # every stored history's whole-record mean square, in the stored dataset's column order
+    by_path = {path: n for n, (path, _) in run.channels.items()}
+    stored_paths = history_channels(run)
+    paths = stored_paths if stored_paths is not None else list(by_path)
+    unknown = [p for p in paths if p not in by_path]
+    if unknown:
+        raise InputError(f"{run.path}: statistics/history_mean_square names histories it does not hold "
+                         f"({', '.join(unknown[:3])})")
+    hist = [by_path[p] for p in paths]
+    hms = np.empty((n_r, len(hist)))
     for r0 in range(0, n_r, BLOCK_ROWS):
         r1 = min(n_r, r0 + BLOCK_ROWS)
         sumsq = np.zeros((r1 - r0, len(names)))
+        hsq = np.zeros((r1 - r0, len(hist)))
         for k0 in range(0, n_t, CHUNK_STEPS):
             k1 = min(n_t, k0 + CHUNK_STEPS)
             y = np.stack([run.read(n, slice(r0, r1), slice(k0, k1)) for n in names], axis=1).astype(float)
             inputs = {n: run.read(n, slice(r0, r1), slice(k0, k1)).astype(float) for n in acc.inputs}
             sumsq += np.einsum("rck,rck->rc", y, y)
+            for c, n in enumerate(hist):
+                v = y[:, names.index(n)] if n in names else inputs[n] if n in inputs else \
+                    run.read(n, slice(r0, r1), slice(k0, k1)).astype(float)
+                hsq[:, c] += np.einsum("rk,rk->r", v, v)
             acc.accept(Chunk(range(r0, r1), k0, outputs=y, eta_front=inputs.get("eta_front"),
                              eta_rear=inputs.get("eta_rear"), inputs=inputs))
+        hms[r0:r1] = hsq / n_t
         acc.end_block(Block(range(r0, r1), sumsq / n_t))
         if plan.track.band_limited:
             ms[r0:r1] = sumsq / n_t
         else:  # filter and measured tracks: the band statistic is the Welch band integral
             ms[r0:r1] = np.asarray(acc.band_mean_square[-(r1 - r0):])[:, :len(names)]
-    return {"mean_square": ms, "welch_frequency": acc.freqs, "welch_psd": acc.mean_psd,
+    return {"mean_square": ms, "history_mean_square": hms, "history_channels": paths,
+            "welch_frequency": acc.freqs, "welch_psd": acc.mean_psd,
             "welch_band_mean_square": np.asarray(acc.band_mean_square, dtype=float),
             "welch_nperseg": acc.nperseg, "welch_segments": acc.segments, "welch_decimation": acc.decimation}
 
@@ -86,7 +114,10 @@ def compare_statistics(stored: dict, recomputed: dict, dtype: str) -> list[str]:
     """The stored statistics that differ from their recomputation (one line each; empty: they agree)."""
     rel = REL_TOLERANCE.get(dtype, REL_TOLERANCE["float32"])
     problems = []
-    for key in ("mean_square", "welch_psd", "welch_band_mean_square"):
+    keys = ("mean_square", "welch_psd", "welch_band_mean_square")
+    if "history_mean_square" in stored:  # format 4: every stored sample is in one check
+        keys += ("history_mean_square",)
+    for key in keys:
         if key not in stored:
             problems.append(f"statistics/{key.replace('welch_', 'welch/')} is missing")
             continue
@@ -95,21 +126,34 @@ def compare_statistics(stored: dict, recomputed: dict, dtype: str) -> list[str]:
             problems.append(f"statistics/{key.replace('welch_', 'welch/')} has shape {a.shape}, the histories "
                             f"give {b.shape}")
             continue
-        nan_apart = int(np.count_nonzero(np.isnan(a) != np.isnan(b)))
+        apart = np.isnan(a) != np.isnan(b)
+        nan_apart = int(np.count_nonzero(apart))
         if nan_apart:  # NaN rows (stopped or unwritten realisations) must be NaN in both
             problems.append(f"statistics/{key.replace('welch_', 'welch/')} is NaN where its recomputation from "
-                            f"the histories is not, or the reverse, at {nan_apart} entries")
+                            f"the histories is not, or the reverse, at {nan_apart} entries"
+                            f"{_history_at(recomputed, key, apart)}")
             continue
         scale = np.abs(b) if key != "welch_psd" else np.abs(b).max(axis=-1, keepdims=True)
         scale = np.maximum(scale, np.finfo(float).tiny)
-        worst = float(np.nanmax(np.abs(a - b) / scale)) if a.size else 0.0
+        err = np.abs(a - b) / scale
+        worst = float(np.nanmax(err)) if a.size else 0.0
         if not worst <= rel:
             problems.append(f"statistics/{key.replace('welch_', 'welch/')} differs from its recomputation from "
-                            f"the histories by {worst:.3g} relative (allowed {rel:g})")
+                            f"the histories by {worst:.3g} relative{_history_at(recomputed, key, err)} "
+                            f"(allowed {rel:g})")
     for key in ("welch_nperseg", "welch_segments", "welch_decimation"):
         if key in stored and int(stored[key]) != int(recomputed[key]):
             problems.append(f"statistics/welch {key[6:]} = {stored[key]} but the histories give {recomputed[key]}")
     return problems
+
+
+def _history_at(recomputed: dict, key: str, where: np.ndarray) -> str:
+    """" (HISTORY, realisation R)" of the worst (or first True) entry of ``history_mean_square``; "" else."""
+    if key != "history_mean_square":
+        return ""
+    w = np.where(np.isnan(where), -np.inf, where.astype(float))
+    r, c = np.unravel_index(int(np.argmax(w)), w.shape)
+    return f" ({recomputed['history_channels'][c]}, realisation {r})"
 
 
 #: Relative agreement asked of a stored figure that the plan determines (expected, predicted), derived

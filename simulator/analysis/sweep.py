@@ -24,6 +24,7 @@ from typing import Any, Callable, Iterable
 
 import numpy as np
 
+from simulator import interrupts
 from simulator.errors import InputError
 from simulator.scenario import Scenario, canonical_key, parse_scenario, _validate
 
@@ -279,7 +280,8 @@ def monte_carlo_task(scenario_text: str, overrides: dict[str, Any], start: int, 
 
         detector = HuntingDetector.for_plan(plan)
         consumers.append(detector)
-    result = run_ensemble(plan, consumers, start=start, stop=stop, threads=threads)
+    # in process a signal stops the point at its next chunk (on a Dask worker the poll is never set)
+    result = run_ensemble(plan, consumers, start=start, stop=stop, threads=threads, interrupted=interrupts.requested)
     return {"mean_square": np.asarray(result.mean_square[start:stop]),
             "hunted": None if detector is None else detector.hunted[start:stop].copy()}
 
@@ -346,7 +348,13 @@ Executor = Callable[[Callable, list[tuple]], list]
 
 
 def _serial(fn: Callable, calls: list[tuple]) -> list:
-    return [fn(*c) for c in calls]
+    """The calls in process, one after another, polling for a signal after each (issue 28: the
+    frequency pass of a sweep of many points never did)."""
+    out = []
+    for c in calls:
+        out.append(fn(*c))
+        interrupts.check()
+    return out
 
 
 def run_sweep(scenario: Scenario, *, monte_carlo: bool = False, executor: Executor | None = None,

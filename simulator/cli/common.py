@@ -241,8 +241,12 @@ def run_with_progress(args, plan, output=None, *, welch: bool = False, on_open=N
     except KeyboardInterrupt as exc:
         if output is not None and getattr(output, "path", None) and not exc.args:
             # what is safe, and how to go on (issue 28): main prints it on the one line it writes
+            from pathlib import Path
+
             from simulator.io.files import partial_path
 
+            if Path(output.path).exists() and not partial_path(output.path).exists():  # after the last poll
+                raise KeyboardInterrupt(f"the run had finished: {str(output.path)!r} is complete") from None
             raise KeyboardInterrupt(f"{stored['done']} of {plan.realisations} realisations are stored in "
                                     f"{str(partial_path(output.path))!r}; the same command with --resume continues "
                                     "the run") from None

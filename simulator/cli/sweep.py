@@ -305,7 +305,13 @@ def _comfort(scenario, executor, threads) -> list:
     base = dataclasses.replace(scenario, sweep={}).to_toml()
     calls = [(base, o) for o in sweep_points(parse_sweep(scenario.sweep, scenario))]
     if executor is None:
-        return [comfort_task(*c, threads=threads) for c in calls]
+        from simulator import interrupts
+
+        out = []
+        for c in calls:  # each point polls for a signal between its chunks, and after it
+            out.append(comfort_task(*c, threads=threads, interrupted=interrupts.requested))
+            interrupts.check()
+        return out
     return executor(comfort_task, calls)
 
 

@@ -37,6 +37,7 @@ from typing import Callable, Iterable, Protocol
 import numpy as np
 
 from simulator.engine.plan import RunPlan
+from simulator import interrupts
 from simulator.errors import InputError
 
 #: Default flange clearance for the validity warning [m] (UIC wheel on UIC 60 rail,
@@ -212,12 +213,17 @@ class Block:
         time of its first NaN sample; NaN: never).
     checkpoints : dict
         Accumulator name -> its resumable state after this block.
+    maxima : tuple of float or None
+        This block's largest wheelset lateral displacement relative to the track [m] and largest
+        creepage: a writer keeps the largest over its blocks, so that a resumed run's validity
+        maxima cover every realisation (issue 28), not only the resumed ones.
     """
 
     realisations: range
     mean_square: np.ndarray
     stop_time: np.ndarray | None = None
     checkpoints: dict = dataclasses.field(default_factory=dict)
+    maxima: tuple[float, float] | None = None
 
 
 class Consumer(Protocol):
@@ -508,6 +514,7 @@ def _steady_state_basis(plan: RunPlan) -> np.ndarray:
         n = ss.A.shape[0]
         basis = np.empty((n, W.size), dtype=complex)
         for k0 in range(0, W.size, 4096):  # bounded memory; each frequency is its own solve
+            interrupts.check()
             sl = slice(k0, k0 + 4096)
             Z = 1j * w[sl, None, None] * np.eye(n) - ss.A
             basis[:, sl] = np.linalg.solve(Z, rhs[sl])[..., 0].T  # (n, K)
@@ -687,7 +694,10 @@ def run_ensemble(
     for r0, r1 in zip(edges[:-1], edges[1:]):
         n_r = r1 - r0
         lanes = -(-n_r // LANES) * LANES  # padded with silent lanes (zero track, zero state)
+        block_y = block_creep = 0.0  # this block's validity maxima
         seeds = realisation_seeds(plan.seed, n_r, start=r0)
+        if interrupted is not None and interrupted():  # before the block's track synthesis (seconds)
+            raise KeyboardInterrupt
         ta = time.perf_counter()
         source, x = _block_tracks(plan, seeds, lanes)
         t_track += time.perf_counter() - ta
@@ -733,12 +743,12 @@ def run_ensemble(
                 y, creep = _track_displacements(plan, st, rows, n_r, m)
                 if alive.any() and plan.vehicle_model is None:  # the paper's bogie: its generated kernel
                     y_chunk, c_chunk = validity_maxima(st, rows, n_a, s, alive, 1.0 / plan.speed)
-                    max_y, max_creep = max(max_y, y_chunk), max(max_creep, c_chunk)
+                    block_y, block_creep = max(block_y, y_chunk), max(block_creep, c_chunk)
                 elif plan.vehicle_model is not None:
                     live = alive[None, None, :] & np.isfinite(y)
                     if live.any():
-                        max_y = max(max_y, float(y[live].max()))
-                        max_creep = max(max_creep, float(creep[live].max()))
+                        block_y = max(block_y, float(y[live].max()))
+                        block_creep = max(block_creep, float(creep[live].max()))
                 over = (y.max(axis=1) > bound) & alive[None, :]
                 for lane in np.nonzero(over.any(axis=0))[0]:
                     step = int(np.argmax(over[:, lane]))
@@ -774,10 +784,11 @@ def run_ensemble(
                 raise KeyboardInterrupt
         tc = time.perf_counter()
         if vmax is not None:
-            max_y = max(max_y, float(vmax[0, :n_r].max()))
-            max_creep = max(max_creep, float(vmax[1, :n_r].max()))
+            block_y = max(block_y, float(vmax[0, :n_r].max()))
+            block_creep = max(block_creep, float(vmax[1, :n_r].max()))
+        max_y, max_creep = max(max_y, block_y), max(max_creep, block_creep)
         ms = (sumsq[:, :n_r] / plan.n_record).T
-        block = Block(range(r0, r1), ms, stop_time[r0:r1] if growth else None)
+        block = Block(range(r0, r1), ms, stop_time[r0:r1] if growth else None, maxima=(block_y, block_creep))
         for c in accumulators:
             c.end_block(block)
             if c is not band_welch:

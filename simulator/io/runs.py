@@ -37,12 +37,21 @@ from simulator.io import h5
 from simulator.io.files import PartialFile, partial_path
 
 RUN_FORMAT = "bogie-hunting-run"
-RUN_FORMAT_VERSION = 3
+RUN_FORMAT_VERSION = 4
 #: Steps per HDF5 chunk of a history (one realisation per chunk row); see scripts/bench_hdf5.py.
 TIME_CHUNK = 4096
 #: Realisations per HDF5 chunk of a history (a divisor of ensemble.BLOCK_REALISATIONS).
 CHUNK_ROWS = 4
 STORES = ("histories", "statistics", "all")
+#: ``statistics`` dataset (format version 4): every stored history's per-realisation mean square over
+#: its whole record, so that validate covers every stored sample (issue 28: samples outside every Welch
+#: segment could be changed unseen).
+HISTORY_MEAN_SQUARE = "history_mean_square"
+#: Its column scale: each column's dataset path.
+HISTORY_SCALE = "history"
+#: Attributes of ``statistics``: the validity maxima (largest wheelset lateral displacement relative to
+#: the track [m], largest creepage), the largest over the blocks stored so far while the run goes on.
+MAXIMA_ATTRS = ("max_wheelset_lateral_displacement_m", "max_creepage")
 INPUT_CHANNELS = ("eta_front", "eta_rear")
 _INPUT_DESC = {"eta_front": "track alignment under the front wheelset (wheelset 1)",
                "eta_rear": "track alignment under the rear wheelset (wheelset 2)"}
@@ -291,27 +300,57 @@ def _create_layout(f, *, n_r, time_axis, realisations, store, outputs, dtype, co
                         "realisations not yet written", shape=(n_r, len(outputs)), fill=np.nan)
     ms.attrs["column_units"] = np.array(units, dtype=h5.STRING)
     h5.attach(ms, r, ch)
+    paths = channel_paths(store, outputs, inputs=inputs, states=states)
+    if paths:  # every stored sample enters one check (issue 28): each history's whole-record mean square
+        hunits = [_unit_squared(u) for _, u in paths.values()]
+        hs = h5.scale(h5.string_dataset(st, HISTORY_SCALE, [p for p, _ in paths.values()],
+                                        "dataset path of each column of history_mean_square"), HISTORY_SCALE)
+        d = h5.new_dataset(st, HISTORY_MEAN_SQUARE, _common(hunits),
+                           "per-realisation mean square of each stored history over its whole record, as stored "
+                           "(columns: statistics/history); NaN for realisations not yet written",
+                           shape=(n_r, len(paths)), fill=np.nan)
+        d.attrs["column_units"] = np.array(hunits, dtype=h5.STRING)
+        h5.attach(d, r, hs)
 
 
-def _write_chunk(f: h5py.File, chunk, rows: slice, names: list[str], states: bool, layout=None) -> None:
-    """Write an engine chunk's histories into rows ``rows`` of a run (or part) file's datasets."""
+def stored_history_paths(f: h5py.File) -> list[str] | None:
+    """The dataset paths of the columns of ``statistics/history_mean_square`` (its scale
+    ``statistics/history``); None where the file has neither (format versions before 4, exports,
+    statistics-only files)."""
+    d = f.get(f"statistics/{HISTORY_MEAN_SQUARE}")
+    labels = f.get(f"statistics/{HISTORY_SCALE}")
+    if d is None or not isinstance(labels, h5py.Dataset):
+        return None
+    return [str(h5.plain(p)) for p in np.atleast_1d(labels[()])]
+
+
+def _write_chunk(f: h5py.File, chunk, rows: slice, names: list[str], states: bool, layout=None) -> dict:
+    """Write an engine chunk's histories into rows ``rows`` of a run (or part) file's datasets.
+
+    Returns dataset path -> the rows' sums of squares of the values as stored (for
+    :data:`HISTORY_MEAN_SQUARE`)."""
     layout = layout or {"inputs": INPUT_CHANNELS, "states": None}
     ts = slice(chunk.step0, chunk.step0 + chunk.outputs.shape[2])
+    sums = {}
     for i, name in enumerate(names):
-        _put(f["output/" + name], rows, ts, chunk.outputs[:, i, :])
+        sums["output/" + name] = _put(f["output/" + name], rows, ts, chunk.outputs[:, i, :])
     if layout["inputs"] is INPUT_CHANNELS:
-        _put(f["input/eta_front"], rows, ts, chunk.eta_front)
-        _put(f["input/eta_rear"], rows, ts, chunk.eta_rear)
+        sums["input/eta_front"] = _put(f["input/eta_front"], rows, ts, chunk.eta_front)
+        sums["input/eta_rear"] = _put(f["input/eta_rear"], rows, ts, chunk.eta_rear)
     else:
         for name in layout["inputs"]:
-            _put(f["input/" + name], rows, ts, chunk.input(name))
+            sums["input/" + name] = _put(f["input/" + name], rows, ts, chunk.input(name))
     if states and chunk.states is not None:
         for name, i, _, _ in (state_names() if layout["states"] is None else layout["states"]):
-            _put(f["state/" + name], rows, ts, chunk.states[:, i, :])
+            sums["state/" + name] = _put(f["state/" + name], rows, ts, chunk.states[:, i, :])
+    return sums
 
 
-def _put(d, rs, ts, values) -> None:
-    d[rs, ts] = np.ascontiguousarray(values, dtype=d.dtype)
+def _put(d, rs, ts, values) -> np.ndarray:
+    """Store ``values`` in ``d[rs, ts]``; the sums of squares of its rows as stored (float64)."""
+    v = np.ascontiguousarray(values, dtype=d.dtype)
+    d[rs, ts] = v
+    return np.einsum("rk,rk->r", v, v, dtype=float)
 
 
 def write_welch(st, state: dict, n_realisations: int) -> None:
@@ -465,6 +504,7 @@ class RunWriter:
         self.completed = 0
         self._checked_to = 0
         self._broken = False
+        self._sums = {}  # history dataset path -> per-realisation sum of squares of the stored values
         self._compressed = compression is not None
         self._f = None
         with interrupts.critical():  # a signal waits until the layout is whole (or removed)
@@ -590,6 +630,13 @@ class RunWriter:
                              f"realisations but {self.completed} are complete")
         return state
 
+    def stored_maxima(self) -> tuple[float, float]:
+        """The validity maxima (largest wheelset lateral displacement [m], largest creepage) over the
+        stored blocks; 0 where none is stored (a partial of an earlier version: its resumed run's
+        maxima cover the resumed rows only)."""
+        st = self._f["statistics"]
+        return tuple(float(st.attrs.get(attr, 0.0)) for attr in MAXIMA_ATTRS)
+
     def stored_mean_square(self) -> np.ndarray:
         """Per-realisation mean squares (completed, n_y) written so far."""
         return self._f["statistics/mean_square"][: self.completed]
@@ -651,7 +698,20 @@ class RunWriter:
         if chunk.step0 + n_k > f["time"].shape[0]:
             raise ValueError(f"chunk steps {chunk.step0}:{chunk.step0 + n_k} beyond the planned "
                              f"{f['time'].shape[0]}")
-        self._guarded("histories", _write_chunk, f, chunk, rs, self.names, self.wants_states, self.layout)
+        self._guarded("histories", self._write_histories, f, chunk, rs)
+
+    def _write_histories(self, f, chunk, rs: slice) -> None:
+        sums = _write_chunk(f, chunk, rs, self.names, self.wants_states, self.layout)
+        self._add_sums(rs, sums, chunk.step0 == 0)
+
+    def _add_sums(self, rs: slice, sums: dict, first: bool) -> None:
+        """Add rows' sums of squares per history (dataset path -> (rows,)) to the block's; ``first``:
+        the rows' first steps (their sums start again: a block re-run after a failure counts once)."""
+        for path, v in sums.items():
+            acc = self._sums.setdefault(path, np.zeros(int(self.plan.realisations)))
+            if first:
+                acc[rs] = 0.0
+            acc[rs] += v
 
     def end_block(self, block) -> None:
         """Store a finished block: its mean squares, the accumulators' checkpoints, the count."""
@@ -662,6 +722,12 @@ class RunWriter:
         f = self._f
         rows = slice(block.realisations.start, block.realisations.stop)
         f["statistics/mean_square"][rows] = np.asarray(block.mean_square, dtype=float)
+        if self.wants_histories:
+            d = f["statistics/" + HISTORY_MEAN_SQUARE]
+            paths = stored_history_paths(f)
+            n_t = int(f["time"].shape[0])
+            d[rows] = np.stack([self._sums.get(p, np.full(int(self.plan.realisations), np.nan))[rows] / n_t
+                                for p in paths], axis=1)
         if block.stop_time is not None:
             st = f["statistics"]
             if "stop_time" not in st:
@@ -669,6 +735,10 @@ class RunWriter:
                                    "(NaN: it never did)", shape=(int(f.attrs["realisations"]),), fill=np.nan)
                 h5.attach(d, st["realisation"])
             st["stop_time"][rows] = block.stop_time
+        if block.maxima is not None:  # the largest over the stored blocks: what a resumed run starts from
+            st = f["statistics"]
+            for attr, value in zip(MAXIMA_ATTRS, block.maxima):
+                st.attrs[attr] = max(float(st.attrs.get(attr, 0.0)), float(value))
         for name, state in block.checkpoints.items():
             if name == "welch":
                 write_welch(f["statistics"], state, int(f.attrs["realisations"]))
@@ -716,8 +786,7 @@ class RunWriter:
             h5.attach(d, st["output"])
         st.attrs["realisations_used"] = int(np.all(np.isfinite(st["mean_square"][()]), axis=1).sum())
         st.attrs["warnings"] = "\n".join(getattr(result, "warnings", []) or [])
-        for key, attr in (("max_wheelset_displacement", "max_wheelset_lateral_displacement_m"),
-                          ("max_creepage", "max_creepage")):
+        for key, attr in zip(("max_wheelset_displacement", "max_creepage"), MAXIMA_ATTRS):
             value = getattr(result, key, None)
             if value is not None:
                 st.attrs[attr] = float(value)
@@ -786,8 +855,12 @@ class RunWriter:
                 src, dst = p[dpath], f[dpath]
                 if src.shape != (r1 - r0, n_t):
                     raise InputError(f"{str(path)!r}: {dpath} has shape {src.shape}, expected {(r1 - r0, n_t)}")
+                sq = np.zeros(r1 - r0)
                 for k in range(0, n_t, TIME_CHUNK):
-                    dst[r0:r1, k:k + TIME_CHUNK] = np.ascontiguousarray(src[:, k:k + TIME_CHUNK], dtype=dst.dtype)
+                    piece = np.ascontiguousarray(src[:, k:k + TIME_CHUNK], dtype=dst.dtype)
+                    dst[r0:r1, k:k + TIME_CHUNK] = piece
+                    sq += np.einsum("rk,rk->r", piece, piece, dtype=float)
+                self._add_sums(slice(r0, r1), {dpath: sq}, True)
             welch = None
             if "welch/psd" in p:
                 welch = {"psd": p["welch/psd"][()], "segments": int(p.attrs.get("welch_segments", 0))}
@@ -928,6 +1001,15 @@ class Run:
                              f"{', ...' if len(extra) > 3 else ''}) that its attributes (format_version "
                              f"{self.version}, store {self.metadata.get('store', 'histories')!r}) do not name "
                              "(edited or corrupted?)")
+        if self.version >= 4 and present and "export_of" not in self.metadata and "statistics" in self.file:
+            # (without a statistics group nothing stored is trusted: validate works from the histories)
+            d = self.file.get("statistics/" + HISTORY_MEAN_SQUARE)
+            names = set(stored_history_paths(self.file) or ())
+            if names != present:  # (version 4: every stored sample is in one check, docs/file-format.md)
+                raise InputError(f"{str(self.path)!r} contradicts itself: format_version {self.version} with "
+                                 f"histories, but statistics/{HISTORY_MEAN_SQUARE} "
+                                 f"{'is missing' if d is None else 'does not name the same histories'} "
+                                 "(edited or corrupted?)")
         missing = sorted(declared - present)
         if missing and "export_of" not in self.metadata:  # (an export holds the channels it selected)
             raise InputError(f"{str(self.path)!r} contradicts itself: its attributes (format_version {self.version}, "
@@ -1027,7 +1109,8 @@ class Run:
             return out
 
         def visit(name, obj):
-            if isinstance(obj, h5py.Dataset) and name not in ("realisation", "channel", "output", "welch/signal"):
+            if isinstance(obj, h5py.Dataset) and name not in ("realisation", "channel", "output", "welch/signal",
+                                                                HISTORY_SCALE):
                 v = obj[()]
                 if v.dtype.kind == "O":
                     v = [h5.plain(x) for x in v]

@@ -36,6 +36,7 @@ import math
 
 import numpy as np
 
+from simulator import interrupts
 from simulator.errors import InputError
 
 #: Contact angle [rad] above which a wheel is in flange contact (the issue's 0.5 rad).
@@ -337,6 +338,7 @@ def contact_geometry(wheel, rail, setup: WheelRailSetup | None = None, shifts=No
         return side.drop(y, phi) - side.drop(-y, -phi)
 
     for y in shifts:
+        interrupts.check()  # ~15 s for the default table: polled where a command is (issue 28)
         # the bracket grows from +-2.5 mrad to +-51 mrad (wider, a wheel can leave its rail's points)
         half = 2.5e-3
         while True:

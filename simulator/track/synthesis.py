@@ -39,6 +39,7 @@ from typing import Iterator
 
 import numpy as np
 
+from simulator import interrupts
 from simulator.errors import InputError
 from simulator.track.psd import OREPSD, TrackPSD
 
@@ -205,6 +206,7 @@ class SpectralTrack:
         seeds = list(seeds)
         comps = []
         for b0 in range(0, len(seeds), batch):
+            interrupts.check()  # (hour-long records: seconds a block)
             part = [self.components(sq) for sq in seeds[b0:b0 + batch]]
             X = np.zeros((len(part), N // 2 + 1), dtype=complex)
             for j, (amps, phases) in enumerate(part):

@@ -35,6 +35,7 @@ from typing import Any, Callable, Iterator
 
 import numpy as np
 
+from simulator import interrupts
 from simulator.errors import InputError
 
 #: Re-submissions of a task that raised (lost workers are governed by
@@ -46,6 +47,8 @@ SCHEDULER_TIMEOUT_S = 30.0
 #: numba threads per worker process of :func:`start_local_cluster` (one task per
 #: worker process, one core per task).
 WORKER_NUMBA_THREADS = 1
+#: Seconds between the client's polls for a signal while it waits for its tasks.
+WAIT_POLL_S = 0.5
 
 
 class SchedulerLost(InputError):
@@ -291,20 +294,25 @@ class DaskExecutor:
         keys = [f.key for f in futures]
         done: set[int] = set()
         pending = set(futures)
+        quiet_since = time.perf_counter()
         try:
             while pending:
                 try:
                     with self.client.as_current():
-                        finished = distributed.wait(list(pending), timeout=self.scheduler_timeout,
+                        finished = distributed.wait(list(pending), timeout=min(WAIT_POLL_S, self.scheduler_timeout),
                                                     return_when="FIRST_COMPLETED").done
                 except (TimeoutError, distributed.TimeoutError):
                     finished = set()
                 except CancelledError:  # FuturesCancelledError: the client lost the scheduler
                     raise self._lost("its tasks were cancelled") from None
                 if not finished:
-                    # Long tasks are fine as long as the scheduler answers.
-                    self._check_scheduler()
+                    interrupts.check()  # a signal stops the wait (issue 28: it waited on, unpolled)
+                    if time.perf_counter() - quiet_since >= self.scheduler_timeout:
+                        # Long tasks are fine as long as the scheduler answers.
+                        self._check_scheduler()
+                        quiet_since = time.perf_counter()
                     continue
+                quiet_since = time.perf_counter()
                 for fut in finished:
                     pending.discard(fut)
                     i = futures[fut]
@@ -528,7 +536,7 @@ def distributed_run_file(scenario, executor, out, *, plan=None, store: str = "hi
         writer = RunWriter(out, plan, store="statistics", force=force)
         try:
             result = distributed_ensemble(scenario, executor, allow_unstable=allow_unstable, plan=plan,
-                                          block=block, on_block=lambda r, ms, cp: writer.end_block(Block(r, ms, checkpoints=cp)))
+                                          block=block, on_block=lambda r, ms, cp, mx: writer.end_block(Block(r, ms, checkpoints=cp, maxima=mx)))
             writer.write_summary(result)
             writer.close()
         except BaseException:
@@ -544,12 +552,13 @@ def distributed_run_file(scenario, executor, out, *, plan=None, store: str = "hi
         raise
     acc = WelchAccumulator.for_plan(plan)
 
-    def on_block(realisations, mean_square, checkpoints):
+    def on_block(realisations, mean_square, checkpoints, maxima):
         path = part_path(parts_dir, realisations.start, realisations.stop)
         part = writer.add_part(path)
         if part["welch"] is not None:
             acc.merge(part["welch"])  # realisation order, as in process
-        writer.end_block(Block(realisations, mean_square, checkpoints={acc.name: acc.checkpoint(), **checkpoints}))
+        writer.end_block(Block(realisations, mean_square, checkpoints={acc.name: acc.checkpoint(), **checkpoints},
+                               maxima=maxima))
         os.unlink(path)
 
     try:
@@ -611,9 +620,11 @@ def distributed_ensemble(scenario, executor, *, allow_unstable: bool = False, bl
     plan : RunPlan, optional
         ``plan_from_scenario(scenario, allow_unstable=allow_unstable)``, when already made.
     on_block : callable, optional
-        ``on_block(realisations, mean_square, checkpoints)`` in realisation order, as soon as
+        ``on_block(realisations, mean_square, checkpoints, maxima)`` in realisation order, as soon as
         every earlier block is in (the run-file writer); ``checkpoints`` holds the
-        hunting detector's flags up to the block's end (nonlinear contact), or is empty.
+        hunting detector's flags up to the block's end (nonlinear contact), or is empty;
+        ``maxima`` the block's largest wheelset displacement [m] and creepage (kept by the writer
+        over its blocks, so that ``--resume`` of a failed cluster run covers them all).
     histories : dict, optional
         ``{"parts_dir": absolute directory, "store": "histories" | "all", "float32": bool}``:
         every task also writes its block's histories and per-realisation Welch
@@ -655,7 +666,9 @@ def distributed_ensemble(scenario, executor, *, allow_unstable: bool = False, bl
         while next_block in parts:
             if on_block is not None:
                 b0, b1 = blocks[next_block]
-                on_block(range(b0, b1), ms[b0:b1], _checkpoints(detector, b1))
+                on_block(range(b0, b1), ms[b0:b1], _checkpoints(detector, b1),
+                         (float(parts[next_block]["max_wheelset_displacement"]),
+                          float(parts[next_block]["max_creepage"])))
             next_block += 1
     # In process the kernels accumulate the validity maxima over every realisation of every block (issue 14):
     # the largest over every task, the same numbers (it took the first task's only: issue 27, defect 5).

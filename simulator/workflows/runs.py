@@ -105,9 +105,12 @@ def run_planned(plan, output: RunOutput | None = None, *, welch: bool = False, c
                 # One finish over every row: the stored ones of the interrupted run and the new ones.
                 ms = np.array(result.mean_square, dtype=float, copy=True)
                 ms[:start] = writer.stored_mean_square()[:start]
-                result = finish_ensemble(plan, ms, result.completed, max_y=result.max_wheelset_displacement,
-                                         max_creep=result.max_creepage, stop_time=result.growth_stop_time,
-                                         timings=result.timings)
+                # the validity maxima over every block, the stored ones too (issue 28: the resumed rows' only)
+                stored_y, stored_creep = writer.stored_maxima()
+                result = finish_ensemble(plan, ms, result.completed,
+                                         max_y=max(stored_y, result.max_wheelset_displacement),
+                                         max_creep=max(stored_creep, result.max_creepage),
+                                         stop_time=result.growth_stop_time, timings=result.timings)
         if detector is not None:
             result.summaries.update(detector.summary(result.completed))
         if writer is not None:
