@@ -520,6 +520,19 @@ def test_8_an_unchanged_file_passes(capsys, small_run):
     assert code == 0 and "the stored statistics agree" in out
 
 
+def test_8_an_unchanged_float32_file_passes(capsys, tmp_path):
+    # The stored r.m.s. and SE were derived again from the mean squares recomputed from the float32
+    # histories, which differ from the engine's float64 sums by ~1e-8 relative: beyond the derivation's
+    # 1e-9, an unchanged --float32 file "was changed after it was written" (5.9e-9 measured on the smoke
+    # run with --store all). They are derived from the stored mean squares, which are themselves
+    # compared with the histories' at float32's 1e-6 (recompute.REL_TOLERANCE).
+    out = tmp_path / "f32.h5"
+    assert main(["simulate", SMOKE, "--store", "all", "--float32", "--quiet", "--out", str(out)]) == 0
+    capsys.readouterr()
+    code, out_text, err = cli(capsys, "validate", out)
+    assert code == 0 and "the stored statistics agree" in out_text, out_text + err
+
+
 def test_8_changed_histories_under_intact_statistics_fail(capsys, tmp_path, small_run):
     run = _edited(tmp_path, small_run, _scale_histories)
     code, out, _ = cli(capsys, "validate", run)

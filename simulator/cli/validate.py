@@ -49,6 +49,8 @@ def file_validation(path):
     statistics recomputed from its histories where it stores them (simulator.analysis.recompute)."""
     import dataclasses
 
+    import numpy as np
+
     from simulator.analysis.recompute import (compare_derived, compare_statistics, has_histories,
                                               statistics_from_histories)
     from simulator.analysis.validation import validate
@@ -80,8 +82,10 @@ def file_validation(path):
         if stats is not None:
             if "mean_square" in stored:
                 problems = compare_statistics(stored, stats, str(runf.metadata.get("history_dtype", "float64")))
-                # every stored figure validate could be taken to vouch for: derived again
-                problems += compare_derived(stored, stats["mean_square"], plan)
+                # every stored figure validate could be taken to vouch for: derived again, from the stored
+                # mean squares (just compared with the histories' own; a float32 file's recomputed ones
+                # differ from the engine's float64 sums by ~1e-8, beyond rms's 1e-9)
+                problems += compare_derived(stored, np.asarray(stored["mean_square"], dtype=float), plan)
             source = "recomputed from the stored histories" + (" (no statistics group)" if "mean_square" not in stored
                                                                else "; the stored statistics agree" if not problems
                                                                else "; the stored statistics DISAGREE")
