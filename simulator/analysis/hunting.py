@@ -173,9 +173,12 @@ class HuntingDetector:
         # per (realisation, wheelset): sign of d, start time of the current half-cycle, its peak,
         # consecutive qualifying half-cycles, start of that run
         n_w = len(self.wheelsets)
+        # ``seen``: a sample scanned before (a chunk's first sample may then be a change); ``changed``: a
+        # half-cycle began (the record's first may be partial: not counted), whatever chunk it fell in
         self._state = {"sign": np.zeros((n_r, n_w)), "t_start": np.full((n_r, n_w), t0),
                        "peak": np.zeros((n_r, n_w)), "run": np.zeros((n_r, n_w), dtype=int),
-                       "run_start": np.full((n_r, n_w), np.nan)}
+                       "run_start": np.full((n_r, n_w), np.nan), "seen": np.zeros((n_r, n_w), dtype=bool),
+                       "changed": np.zeros((n_r, n_w), dtype=bool)}
 
     def accept(self, chunk) -> None:
         n_r = len(chunk.realisations)
@@ -204,7 +207,7 @@ class HuntingDetector:
         last = np.maximum.accumulate(np.where(sign != 0.0, np.arange(d.size), -1))
         ff = np.where(last >= 0, sign[np.maximum(last, 0)], prev)
         changes = np.nonzero(ff[1:] != ff[:-1])[0] + 1
-        if d.size and prev != 0.0 and ff[0] != prev and ff[0] != 0.0:
+        if d.size and st["seen"][i, w] and ff[0] != prev and ff[0] != 0.0:  # a change on the chunk's edge
             changes = np.concatenate([[0], changes])
         changes = changes[ff[changes] != 0.0]  # a change away from "unknown" only starts the first half-cycle
         bounds = np.concatenate([[0], changes])
@@ -212,14 +215,18 @@ class HuntingDetector:
         for k, j in enumerate(changes):
             seg = peaks[k] if bounds[k] < j else 0.0  # the part of the half-cycle inside this chunk
             peak = max(st["peak"][i, w], seg)
-            if prev != 0.0 or k > 0:  # the first half-cycle of the record may be partial: not counted
+            # the first half-cycle of the record may be partial: not counted, in whichever chunk it ends
+            # (it was counted when it ended after the first chunk: results hung on the chunking)
+            if st["changed"][i, w]:
                 self._half_cycle(st, i, w, st["t_start"][i, w], t[j], peak, realisation,
                                  None if states is None else states[:, j])
+            st["changed"][i, w] = True
             st["t_start"][i, w] = t[j]
             st["peak"][i, w] = 0.0
             prev = ff[j]
         st["peak"][i, w] = max(st["peak"][i, w], float(peaks[-1]) if peaks.size else 0.0)
         st["sign"][i, w] = ff[-1] if filled.size else prev
+        st["seen"][i, w] = st["seen"][i, w] or d.size > 0
 
     def _half_cycle(self, st, i, w, t_a, t_b, peak, realisation, state=None) -> None:
         ok = peak > self.threshold and self.min_half <= (t_b - t_a) <= self.max_half
