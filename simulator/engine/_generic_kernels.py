@@ -154,7 +154,7 @@ def _saturation_ratio(u, law, k_a, k_s):
 
 
 @njit(**_JIT)
-def _nonlinear_derivative(xt, u, a, wy, wpsi, n_q, cw, law, k_a, k_s, inv_v, dx, lat, tab, tab_d0, tab_inv_h):
+def _nonlinear_derivative(xt, u, a, wy, wpsi, n_q, cw, law, k_a, k_s, inv_v, dx, lat, tab, tab_d0, tab_inv_h, rows):
     """dx = A_s xt + the contact forces of every wheelset (lat: each wheelset's lateral force, Sigma Y).
 
     With a contact table (``tab`` non-empty: rows over d = y - eta from ``tab_d0`` every
@@ -164,7 +164,9 @@ def _nonlinear_derivative(xt, u, a, wy, wpsi, n_q, cw, law, k_a, k_s, inv_v, dx,
     +-(e psi'/V + (Delta r / 2) / r), each wheel saturated on its own; the lateral force
     -f xi_y (h_L + h_R) + Q (tan delta_L - tan delta_R) (creep forces projected back from the
     contact planes, and the normal forces' lateral components), the yaw moment
-    -e f xi_x (h_L + h_R).
+    -e f xi_x (h_L + h_R). ``rows`` (7, lanes): scratch for the table's values at every lane (gathered
+    in a scalar pass of their own) and the wheels' saturation ratios, so that the other loops have
+    no gather and no call in them (issue 25: with them inside, the loop ran scalar).
     """
     n = xt.shape[0]
     lanes = xt.shape[1]
@@ -189,7 +191,7 @@ def _nonlinear_derivative(xt, u, a, wy, wpsi, n_q, cw, law, k_a, k_s, inv_v, dx,
             inv_r = cw[w, CW_INV_R]
             im = cw[w, CW_INV_M]
             ii = cw[w, CW_INV_I]
-            for l in range(lanes):
+            for l in range(lanes):  # the gathers
                 d = xt[iy, l] - u[w, l]
                 t = (d - tab_d0) * tab_inv_h
                 t = t if t > 0.0 else 0.0  # (so written, a NaN reads the first row, never outside)
@@ -198,21 +200,37 @@ def _nonlinear_derivative(xt, u, a, wy, wpsi, n_q, cw, law, k_a, k_s, inv_v, dx,
                 k = n_tab - 2 if k > n_tab - 2 else k
                 fr = t - k
                 g = 1.0 - fr
-                half_dr = g * tab[k, 0] + fr * tab[k + 1, 0]
-                tan_l = g * tab[k, 1] + fr * tab[k + 1, 1]
-                tan_r = g * tab[k, 2] + fr * tab[k + 1, 2]
-                sec_l = g * tab[k, 3] + fr * tab[k + 1, 3]
-                sec_r = g * tab[k, 4] + fr * tab[k + 1, 4]
+                for c in range(5):
+                    rows[c, l] = g * tab[k, c] + fr * tab[k + 1, c]
+            for l in range(lanes):  # each wheel's normalised creepage
                 xi_y = xt[n_q + iy, l] * inv_v - xt[ip, l]
-                xi_x = e * xt[n_q + ip, l] * inv_v + half_dr * inv_r
-                s_l = xi_y * sec_l
-                s_r = xi_y * sec_r
-                h_l = _saturation_ratio(us * np.sqrt(xi_x * xi_x + s_l * s_l) / sec_l, law, k_a, k_s)
-                h_r = _saturation_ratio(us * np.sqrt(xi_x * xi_x + s_r * s_r) / sec_r, law, k_a, k_s)
-                fy = -f * xi_y * (h_l + h_r) + q * (tan_l - tan_r)
+                xi_x = e * xt[n_q + ip, l] * inv_v + rows[0, l] * inv_r
+                s_l = xi_y * rows[3, l]
+                s_r = xi_y * rows[4, l]
+                rows[5, l] = us * np.sqrt(xi_x * xi_x + s_l * s_l) / rows[3, l]
+                rows[6, l] = us * np.sqrt(xi_x * xi_x + s_r * s_r) / rows[4, l]
+            # the saturation ratios, a loop per law (the law a constant in each: those without a libm
+            # call vectorise)
+            if law == 1:
+                for l in range(lanes):
+                    rows[5, l] = _saturation_ratio(rows[5, l], 1, k_a, k_s)
+                    rows[6, l] = _saturation_ratio(rows[6, l], 1, k_a, k_s)
+            elif law == 0:
+                for l in range(lanes):
+                    rows[5, l] = 1.0
+                    rows[6, l] = 1.0
+            else:
+                for l in range(lanes):
+                    rows[5, l] = _saturation_ratio(rows[5, l], law, k_a, k_s)
+                    rows[6, l] = _saturation_ratio(rows[6, l], law, k_a, k_s)
+            for l in range(lanes):  # the forces
+                xi_y = xt[n_q + iy, l] * inv_v - xt[ip, l]
+                xi_x = e * xt[n_q + ip, l] * inv_v + rows[0, l] * inv_r
+                h = rows[5, l] + rows[6, l]
+                fy = -f * xi_y * h + q * (rows[1, l] - rows[2, l])
                 lat[w, l] = fy
                 dx[n_q + iy, l] += im * fy
-                dx[n_q + ip, l] += ii * (-e * f * xi_x * (h_l + h_r))
+                dx[n_q + ip, l] += ii * (-e * f * xi_x * h)
         return
     for w in range(wy.size):
         iy = wy[w]
@@ -270,6 +288,7 @@ def nonlinear_rk4_chunk(x, eta, offs, n_steps, a, wy, wpsi, n_q, cw, law, k_a, k
         u1 = np.empty((K, LANES))
         lat = np.empty((K, LANES))
         lat0 = np.empty((K, LANES))
+        rows = np.empty((7, LANES))
         y = np.empty(LANES)
         sq = np.empty((ny, LANES))
         vm0 = np.zeros(LANES)
@@ -296,7 +315,7 @@ def nonlinear_rk4_chunk(x, eta, offs, n_steps, a, wy, wpsi, n_q, cw, law, k_a, k
                         dv = abs(xs[n_q + iy, l] * inv_v - xs[ip, l])
                         vm1[l] = dv if dv > vm1[l] else vm1[l]
             # stage 1 (its derivative and forces are the outputs' x' and Sigma Y)
-            _nonlinear_derivative(xs, u0, a, wy, wpsi, n_q, cw, law, k_a, k_s, inv_v, kk, lat0, tab, tab_d0, tab_inv_h)
+            _nonlinear_derivative(xs, u0, a, wy, wpsi, n_q, cw, law, k_a, k_s, inv_v, kk, lat0, tab, tab_d0, tab_inv_h, rows)
             for i in range(ny):
                 for l in range(LANES):
                     y[l] = 0.0
@@ -328,19 +347,19 @@ def nonlinear_rk4_chunk(x, eta, offs, n_steps, a, wy, wpsi, n_q, cw, law, k_a, k
                     acc[i, l] = kk[i, l]
                     xt[i, l] = xs[i, l] + h2 * kk[i, l]
             # stage 2
-            _nonlinear_derivative(xt, uh, a, wy, wpsi, n_q, cw, law, k_a, k_s, inv_v, kk, lat, tab, tab_d0, tab_inv_h)
+            _nonlinear_derivative(xt, uh, a, wy, wpsi, n_q, cw, law, k_a, k_s, inv_v, kk, lat, tab, tab_d0, tab_inv_h, rows)
             for i in range(n):
                 for l in range(LANES):
                     acc[i, l] += 2.0 * kk[i, l]
                     xt[i, l] = xs[i, l] + h2 * kk[i, l]
             # stage 3
-            _nonlinear_derivative(xt, uh, a, wy, wpsi, n_q, cw, law, k_a, k_s, inv_v, kk, lat, tab, tab_d0, tab_inv_h)
+            _nonlinear_derivative(xt, uh, a, wy, wpsi, n_q, cw, law, k_a, k_s, inv_v, kk, lat, tab, tab_d0, tab_inv_h, rows)
             for i in range(n):
                 for l in range(LANES):
                     acc[i, l] += 2.0 * kk[i, l]
                     xt[i, l] = xs[i, l] + h * kk[i, l]
             # stage 4
-            _nonlinear_derivative(xt, u1, a, wy, wpsi, n_q, cw, law, k_a, k_s, inv_v, kk, lat, tab, tab_d0, tab_inv_h)
+            _nonlinear_derivative(xt, u1, a, wy, wpsi, n_q, cw, law, k_a, k_s, inv_v, kk, lat, tab, tab_d0, tab_inv_h, rows)
             for i in range(n):
                 for l in range(LANES):
                     xs[i, l] += h6 * (acc[i, l] + kk[i, l])
