@@ -14,6 +14,9 @@ statistics only), rated from ``plan.n_warm + plan.n_record`` steps per
 realisation and the run's total time, with ``result.timings`` split into
 track / engine / total.  The exact method reports which kernel form
 ``discretise`` chose (``modal`` or the ``dense`` fallback) and cond(T).
+``--nonlinear`` also times the nonlinear kernels against the linear RK4 kernel (flange on; the
+contact table of S1002 / UIC60 on the paper's bogie, generated and dense) and the coach on the table
+(the dense kernel) against the coach's own linear RK4 kernel.
 ``--outputs all`` adds rows with all 15 outputs of ``simulator.model.outputs``
 (the default rows have the three frame accelerations). ``--baseline-kernels
 FILE`` also times the kernels of another generated ``_kernels.py`` (e.g. an
@@ -244,6 +247,42 @@ def bench_nonlinear(L: int = 256, n_steps: int = 4000, repeat: int = 7, laws=("v
                 rows.append(dict(law=law, threads=threads, outputs="history" if keep else "stats only",
                                  linear=L * n_steps / min(lin), nonlinear=L * n_steps / min(nl),
                                  ratio=min(lin) / min(nl)))
+    rows += _bench_coach_on_profiles(L, n_steps, repeat, sorted({1, min(2, max_threads)}))
+    return rows
+
+
+def _bench_coach_on_profiles(L: int, n_steps: int, repeat: int, thread_counts) -> list[dict]:
+    """The coach on S1002 / UIC60 (the dense kernel of any vehicle, Vermeulen-Johnson) against the coach's
+    own linear RK4 kernel (generated), each on random numbers of its plan's shape (x 3 mm), interleaved."""
+    from simulator.engine.models import build_model
+    from simulator.engine.plan import plan_from_scenario
+    from simulator.scenario import load_scenario
+
+    base = load_scenario("coach-y32-200kmh").with_overrides({"simulation.realisations": 2,
+                                                             "simulation.duration_s": 1.0,
+                                                             "simulation.method": "rk4"})
+    cases = {}
+    for label, s in (("linear", base), ("table", base.with_overrides({"contact.creep_law": "vermeulen-johnson",
+                                                                      "contact.profiles": True}))):
+        plan = plan_from_scenario(s)
+        model = build_model(plan)
+        n = getattr(plan, "n_states", 12)
+        eta = 3e-3 * np.random.default_rng(0).standard_normal((plan.samples_per_step * n_steps + 1 + plan.n_a, L))
+        model.advance(eta, plan.n_a, np.zeros((n, L)), 10)  # compile / load
+        cases[label] = (model, plan, eta, n)
+    rows = []
+    for threads in thread_counts:
+        for keep in (False, True):
+            times = {"linear": [], "table": []}
+            for _ in range(repeat):
+                for label, (model, plan, eta, n) in cases.items():
+                    buf = np.empty((n_steps, len(plan.outputs), L)) if keep else None
+                    times[label].append(_time(lambda: model.advance(eta, plan.n_a, np.zeros((n, L)), n_steps, out=buf,
+                                                                    threads=threads), 1)[0])
+            rows.append(dict(law="coach, profiles, dense (vermeulen-johnson) vs the coach's linear",
+                             threads=threads, outputs="history" if keep else "stats only",
+                             linear=L * n_steps / min(times["linear"]), nonlinear=L * n_steps / min(times["table"]),
+                             ratio=min(times["linear"]) / min(times["table"])))
     return rows
 
 
