@@ -48,10 +48,8 @@ _SUFFIX = {"vermeulen-johnson": "vj", "polach": "polach"}
 _PASS_BUFFERS = ("tb = np.empty((8, LANES)); fl_ = np.empty((2, LANES)); fr_ = np.empty((2, LANES)); "
                  "g_ = np.empty((16, LANES))")
 
-_ROWS = {
-    "float-index": '''
-@njit(**_JIT)
-def _rows_v(dd, tab, d0, inv_h, top, kmax, tb, fl, fr, g):
+#: The first pass of the "float-index" and "raw-copy" variants: each lane's interval (a float) and fraction.
+_FLOAT_INDEX_PASS = """
     fk = float(kmax)
     for j in range(2):
         for l in range(LANES):
@@ -61,17 +59,19 @@ def _rows_v(dd, tab, d0, inv_h, top, kmax, tb, fl, fr, g):
             fi = np.floor(t)
             fi = fi if fi < fk else fk
             fl[j, l] = fi; fr[j, l] = t - fi
-    for j in range(2):
+"""
+_HEAD = "\n@njit(**_JIT)\ndef _rows_v(dd, tab, d0, inv_h, top, kmax, tb, fl, fr, g):"
+
+_ROWS = {
+    "float-index": _HEAD + _FLOAT_INDEX_PASS + """    for j in range(2):
         for l in range(LANES):
             f = fr[j, l]; i = int(fl[j, l])
             tb[4 * j, l] = tab[i, 0] + f * tab[i, 4]
             tb[4 * j + 1, l] = tab[i, 1] + f * tab[i, 5]
             tb[4 * j + 2, l] = tab[i, 2] + f * tab[i, 6]
             tb[4 * j + 3, l] = tab[i, 3] + f * tab[i, 7]
-''',
-    "int-index": '''
-@njit(**_JIT)
-def _rows_v(dd, tab, d0, inv_h, top, kmax, tb, fl, fr, g):
+""",
+    "int-index": _HEAD + """
     fk = float(kmax)
     ix = np.empty((2, LANES), np.int64)
     for j in range(2):
@@ -89,20 +89,8 @@ def _rows_v(dd, tab, d0, inv_h, top, kmax, tb, fl, fr, g):
             tb[4 * j + 1, l] = tab[i, 1] + f * tab[i, 5]
             tb[4 * j + 2, l] = tab[i, 2] + f * tab[i, 6]
             tb[4 * j + 3, l] = tab[i, 3] + f * tab[i, 7]
-''',
-    "raw-copy": '''
-@njit(**_JIT)
-def _rows_v(dd, tab, d0, inv_h, top, kmax, tb, fl, fr, g):
-    fk = float(kmax)
-    for j in range(2):
-        for l in range(LANES):
-            t = (dd[j, l] - d0) * inv_h
-            t = t if t > 0.0 else 0.0
-            t = t if t < top else top
-            fi = np.floor(t)
-            fi = fi if fi < fk else fk
-            fl[j, l] = fi; fr[j, l] = t - fi
-    for j in range(2):
+""",
+    "raw-copy": _HEAD + _FLOAT_INDEX_PASS + """    for j in range(2):
         for l in range(LANES):
             i = int(fl[j, l])
             for c in range(8):
@@ -112,10 +100,8 @@ def _rows_v(dd, tab, d0, inv_h, top, kmax, tb, fl, fr, g):
             f = fr[j, l]
             for c in range(4):
                 tb[4 * j + c, l] = g[8 * j + c, l] + f * g[8 * j + 4 + c, l]
-''',
-    "fixed-rows": '''
-@njit(**_JIT)
-def _rows_v(dd, tab, d0, inv_h, top, kmax, tb, fl, fr, g):
+""",
+    "fixed-rows": _HEAD + """
     for j in range(2):
         for l in range(LANES):
             f = dd[j, l]
@@ -124,10 +110,8 @@ def _rows_v(dd, tab, d0, inv_h, top, kmax, tb, fl, fr, g):
             tb[4 * j + 1, l] = tab[i, 1] + f * tab[i, 5]
             tb[4 * j + 2, l] = tab[i, 2] + f * tab[i, 6]
             tb[4 * j + 3, l] = tab[i, 3] + f * tab[i, 7]
-''',
-    "flat-unsigned": '''
-@njit(**_JIT)
-def _rows_v(dd, tab, d0, inv_h, top, kmax, tb, fl, fr, g):
+""",
+    "flat-unsigned": _HEAD + """
     tf = tab.ravel()
     tmax = kmax + 0.9999999999
     for j in range(2):
@@ -142,47 +126,42 @@ def _rows_v(dd, tab, d0, inv_h, top, kmax, tb, fl, fr, g):
             tb[4 * j + 1, l] = tf[i + np.uint64(1)] + f * tf[i + np.uint64(5)]
             tb[4 * j + 2, l] = tf[i + np.uint64(2)] + f * tf[i + np.uint64(6)]
             tb[4 * j + 3, l] = tf[i + np.uint64(3)] + f * tf[i + np.uint64(7)]
-''',
-    "lane-major": '''
-@njit(**_JIT)
-def _rows_v(dd, tab, d0, inv_h, top, kmax, tb, fl, fr, g):
-    for j in range(2):
-        for l in range(LANES):
-            t = (dd[j, l] - d0) * inv_h
-            t = t if t > 0.0 else 0.0
-            t = t if t < top else top
-            i = int(t)
-            i = i if i < kmax else kmax
-            f = t - i
-            tb[l, 4 * j] = tab[i, 0] + f * tab[i, 4]
-            tb[l, 4 * j + 1] = tab[i, 1] + f * tab[i, 5]
-            tb[l, 4 * j + 2] = tab[i, 2] + f * tab[i, 6]
-            tb[l, 4 * j + 3] = tab[i, 3] + f * tab[i, 7]
-''',
+""",
 }
 
 
+def _lane_major_rows(module_text: str) -> str:
+    """The generated ``_table_rows`` itself, its rows stored lane-major (tb[lane, column])."""
+    src = _source(module_text, "_table_rows")
+    src = src.replace("def _table_rows(dd, tab, d0, inv_h, top, kmax, tb):",
+                      "def _rows_v(dd, tab, d0, inv_h, top, kmax, tb, fl, fr, g):")
+    return "\n" + re.sub(r"tb\[(4 \* j(?: \+ \d)?), l\]", r"tb[l, \1]", src) + "\n"
+
+
 def _with_rows(name: str):
-    """A variant whose stages call ``_rows_v`` (``_ROWS[name]``) in place of ``_table_rows``."""
-    def edit(block: str) -> str:
+    """A variant whose stages call ``_rows_v`` (``_ROWS[name]``, or the generated rows lane-major) in
+    place of ``_table_rows``."""
+    def edit(block: str, module_text: str) -> str:
         block = block.replace("top, kmax, tb)", "top, kmax, tb, fl_, fr_, g_)").replace("_table_rows(", "_rows_v(")
-        block = block.replace("tb = np.empty((8, LANES))", _PASS_BUFFERS)
         if name == "lane-major":
             block = re.sub(r"tb\[(\d), l\]", r"tb[l, \1]", block).replace("tb = np.empty((8, LANES))",
                                                                           "tb = np.empty((LANES, 8))")
-        return _ROWS[name] + block
+        block = block.replace("tb = np.empty((8, LANES))", _PASS_BUFFERS).replace(
+            "tb = np.empty((LANES, 8))", _PASS_BUFFERS.replace("(8, LANES)", "(LANES, 8)"))
+        rows = _lane_major_rows(module_text) if name == "lane-major" else _ROWS[name]
+        return rows + block
     return edit
 
 
 VARIANTS = {
-    "as-generated": lambda b: b,
-    "no-gathers": lambda b: b.replace("_table_rows(dd, tab, tab_d0, tab_inv_h, top, kmax, tb)", "pass").replace(
+    "as-generated": lambda b, m: b,
+    "no-gathers": lambda b, m: b.replace("_table_rows(dd, tab, tab_d0, tab_inv_h, top, kmax, tb)", "pass").replace(
         "tb = np.empty((8, LANES))", "tb = np.ones((8, LANES)); tb[0] = 1e-4; tb[1] = 1e-3; tb[4] = 1e-4; "
                                      "tb[5] = 1e-3"),
     "fixed-rows": _with_rows("fixed-rows"),
-    "one-sqrt": lambda b: re.sub(r"(cUr(\d)) = us\d \* math.sqrt\(.*", r"\1 = cUl\2", b),
-    "no-saturation": lambda b: re.sub(r"(chs\d) = \(.*", r"\1 = 2.0", b),
-    "no-outputs": lambda b: b.replace("        for i in range(ny):\n            for l in range(LANES):\n"
+    "one-sqrt": lambda b, m: re.sub(r"(cUr(\d)) = us\d \* math.sqrt\(.*", r"\1 = cUl\2", b),
+    "no-saturation": lambda b, m: re.sub(r"(chs\d) = \(.*", r"\1 = 2.0", b),
+    "no-outputs": lambda b, m: b.replace("        for i in range(ny):\n            for l in range(LANES):\n"
                                       "                y[l] = 0.0",
                                       "        for i in range(0):\n            for l in range(LANES):\n"
                                       "                y[l] = 0.0"),
@@ -209,7 +188,7 @@ def compile_variants(law: str, names):
         ns = dict(vars(vk))
         ns["_JIT"] = {k: v for k, v in vk._JIT.items() if k != "cache"}
         ns["_PJIT"] = dict(ns["_JIT"], parallel=True)
-        code = VARIANTS[name](block) + "\n\n" + top
+        code = VARIANTS[name](block, text) + "\n\n" + top
         exec(compile(code, f"<{name}>", "exec"), ns)  # noqa: S102 - the package's own generated source
         out[name] = ns[entry]
     return entry, out

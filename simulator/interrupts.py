@@ -101,8 +101,7 @@ def critical():
         yield
     finally:
         _depth["critical"] -= 1
-    if _received and _installed and _depth["critical"] == 0 and _depth["polling"] == 0:
-        raise KeyboardInterrupt
+    _raise_if_pending()
 
 
 @contextlib.contextmanager
@@ -113,5 +112,10 @@ def polling():
         yield requested
     finally:
         _depth["polling"] -= 1
+    _raise_if_pending()  # a signal after the section's last poll still stops the command
+
+
+def _raise_if_pending() -> None:
+    """At the end of a section: the signal it held back, once no section is open."""
     if _received and _installed and _depth["critical"] == 0 and _depth["polling"] == 0:
-        raise KeyboardInterrupt  # a signal after the section's last poll still stops the command
+        raise KeyboardInterrupt

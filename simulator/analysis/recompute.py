@@ -82,23 +82,24 @@ def statistics_from_histories(run, plan, stored: dict | None = None) -> dict:
         raise InputError(f"{run.path}: statistics/history_mean_square names histories it does not hold "
                          f"({', '.join(unknown[:3])})")
     hist = [by_path[p] for p in paths]
+    others = [n for n in hist if n not in names]  # the outputs' sums are the band statistic's own
+    order = [(list(names) + others).index(n) for n in hist]  # hist's columns in [outputs, others]
     hms = np.empty((n_r, len(hist)))
     for r0 in range(0, n_r, BLOCK_ROWS):
         r1 = min(n_r, r0 + BLOCK_ROWS)
         sumsq = np.zeros((r1 - r0, len(names)))
-        hsq = np.zeros((r1 - r0, len(hist)))
+        osq = np.zeros((r1 - r0, len(others)))
         for k0 in range(0, n_t, CHUNK_STEPS):
             k1 = min(n_t, k0 + CHUNK_STEPS)
             y = np.stack([run.read(n, slice(r0, r1), slice(k0, k1)) for n in names], axis=1).astype(float)
             inputs = {n: run.read(n, slice(r0, r1), slice(k0, k1)).astype(float) for n in acc.inputs}
             sumsq += np.einsum("rck,rck->rc", y, y)
-            for c, n in enumerate(hist):
-                v = y[:, names.index(n)] if n in names else inputs[n] if n in inputs else \
-                    run.read(n, slice(r0, r1), slice(k0, k1)).astype(float)
-                hsq[:, c] += np.einsum("rk,rk->r", v, v)
+            for c, n in enumerate(others):
+                v = inputs[n] if n in inputs else run.read(n, slice(r0, r1), slice(k0, k1)).astype(float)
+                osq[:, c] += np.einsum("rk,rk->r", v, v)
             acc.accept(Chunk(range(r0, r1), k0, outputs=y, eta_front=inputs.get("eta_front"),
                              eta_rear=inputs.get("eta_rear"), inputs=inputs))
-        hms[r0:r1] = hsq / n_t
+        hms[r0:r1] = np.concatenate([sumsq, osq], axis=1)[:, order] / n_t
         acc.end_block(Block(range(r0, r1), sumsq / n_t))
         if plan.track.band_limited:
             ms[r0:r1] = sumsq / n_t

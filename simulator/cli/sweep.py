@@ -300,18 +300,16 @@ def _comfort(scenario, executor, threads) -> list:
     import dataclasses
 
     from simulator.analysis.comfort import comfort_task
-    from simulator.analysis.sweep import parse_sweep, sweep_points
+    from simulator.analysis.sweep import _serial, parse_sweep, sweep_points
 
     base = dataclasses.replace(scenario, sweep={}).to_toml()
     calls = [(base, o) for o in sweep_points(parse_sweep(scenario.sweep, scenario))]
-    if executor is None:
+    if executor is None:  # in process, each point polls for a signal between its chunks, and after it
+        import functools
+
         from simulator import interrupts
 
-        out = []
-        for c in calls:  # each point polls for a signal between its chunks, and after it
-            out.append(comfort_task(*c, threads=threads, interrupted=interrupts.requested))
-            interrupts.check()
-        return out
+        return _serial(functools.partial(comfort_task, threads=threads, interrupted=interrupts.requested), calls)
     return executor(comfort_task, calls)
 
 
