@@ -45,11 +45,12 @@ CHUNK = 4096
 def fake_plan(n_r: int, n_t: int, dt: float):
     from simulator.model.outputs import resolve_outputs
     from simulator.model.parameters import Y32
+    from simulator.track.psd import get_psd
 
     outs = resolve_outputs(None)
     return types.SimpleNamespace(
         params=Y32, speed=200 / 3.6, dt=dt, warm_up=1.0, duration=n_t * dt, n_record=n_t, realisations=n_r,
-        seed=1, method="rk4", psd=types.SimpleNamespace(name="ore-alignment", level="low", convention="paper"),
+        seed=1, method="rk4", psd=get_psd("ore-alignment", "low", "paper"),  # (the writer reads its band sigmas)
         track_method="spectral", track=types.SimpleNamespace(spectral=types.SimpleNamespace(
             wavelength_band_m=(0.5, 1000.0))), dx=0.01,
         effective_band_hz=(0.0, 20.0), band_hz=(0.0, 20.0), statistics_filter="benchmark", scenario=None,
